@@ -1,0 +1,80 @@
+# Anatomical variation (included by study.mk): the heart is cut out with its halo once
+# (`ecgtwin halo`), each variant moves the heart (`transform`, rules written by
+# `ecgtwin cohort --make`), only the halo is meshed again (`remesh`), and the variant's
+# lead weights give its ECG with (a) the reference activation reused node for node and,
+# for every variant that scales, (b) the activation recomputed on the scaled heart with
+# the prescribed conduction velocities. Needs the `halo` and `remesh` verbs; without
+# them the experiment is skipped with a message.
+HAVE_REMESH := $(shell h=$$($(ECGTWIN) --help 2>/dev/null); grep -Eq '^ +halo ' <<<"$$h" && grep -Eq '^ +remesh ' <<<"$$h" && echo yes)
+# Combined variants: SOBOL samples of all seven parameters (scrambled with SOBOL_SEED).
+SOBOL ?= 8
+SOBOL_SEED ?= 1
+# The heart tissues: `extract` of them from a remeshed model gives the index map (.nod)
+# from the heart's nodes to the model's (remesh keeps the heart's points in order).
+HEART_TISSUES ?= myocardium,endocardium,atria,lv_blood,rv_blood,la_blood,ra_blood
+
+ifeq ($(HAVE_REMESH),yes)
+H := $(A)/halo
+$(H)/outer.vtu $(H)/heart.vtu $(H)/halo.json &: $(MODEL)
+	@mkdir -p $(@D)
+	$(ECGTWIN) halo $(MODEL) -o $(H) -q
+$(A)/axes.json: $(H)/heart.vtu
+	$(ECGTWIN) axes $< -o $@ -q
+# The model's stimulus nodes renumbered on the heart submesh (matched by position).
+$(A)/stimuli.json: $(MODEL) $(STIMULI) $(H)/heart.vtu $(PIPELINES)/heart_stimuli.py
+	$(PYTHON) $(PIPELINES)/heart_stimuli.py $(MODEL) $(STIMULI) $(H)/heart.vtu -o $@
+$(A)/activation.vtu: $(H)/heart.vtu $(A)/stimuli.json
+	$(ECGTWIN) eikonal $< --stimuli $(A)/stimuli.json -o $@ -q
+
+COHORT_HEART := $(H)/heart.vtu
+COHORT_AXES := $(A)/axes.json
+COHORT_DIR := $(A)/v
+COHORT_FLAGS := --halo $(H)/halo.json
+PLAN_FLAGS = --axes $(A)/axes.json --heart $(H)/heart.vtu --halo $(H)/halo.json --drop-refused --make-dir $(A)/v -q
+$(A)/plan_study.mk: $(A)/axes.json $(H)/heart.vtu $(H)/halo.json
+	$(ECGTWIN) cohort --plan study $(PLAN_FLAGS) -o $(A)/plan_study.json --make $@
+$(A)/plan_sobol.mk: $(A)/axes.json $(H)/heart.vtu $(H)/halo.json
+	$(ECGTWIN) cohort --plan sobol --samples $(SOBOL) --seed $(SOBOL_SEED) $(PLAN_FLAGS) -o $(A)/plan_sobol.json --make $@
+COHORT_VARIANTS :=
+-include $(A)/plan_study.mk
+A_STUDY := $(COHORT_VARIANTS)
+COHORT_VARIANTS :=
+-include $(A)/plan_sobol.mk
+A_SOBOL := $(COHORT_VARIANTS)
+
+ANATOMY_VARIANTS ?= $(call pick,$(A_STUDY)) $(call pick,$(A_SOBOL))
+A_CV := $(foreach v,$(ANATOMY_VARIANTS),$(if $(filter cv,$(COHORT_SOURCES_$v)),$v))
+A_HEARTS := $(foreach v,ref $(ANATOMY_VARIANTS),$(A)/v/$v/heart.vtu)
+A_MODELS := $(foreach v,ref $(ANATOMY_VARIANTS),$(A)/v/$v/model.vtu)
+A_LFS := $(foreach v,ref $(ANATOMY_VARIANTS),$(A)/v/$v/lf.json)
+A_MAPS := $(foreach v,ref $(ANATOMY_VARIANTS),$(A)/v/$v/heart_in_model.vtu $(A)/v/$v/heart_in_model.nod)
+A_ACTS := $(foreach v,$(A_CV),$(A)/v/$v/activation_cv.vtu)
+A_ECGS := $(foreach v,$(ANATOMY_VARIANTS),$(A)/ecg/$v_act.csv) $(foreach v,$(A_CV),$(A)/ecg/$v_cv.csv)
+
+# The reference of this experiment: the unmoved heart through the same remesher.
+$(A)/v/ref/heart.vtu: $(H)/heart.vtu $(A)/axes.json $(H)/halo.json
+	@mkdir -p $(@D)
+	$(ECGTWIN) transform $(H)/heart.vtu --axes $(A)/axes.json --scale 1 --halo $(H)/halo.json -q -o $@ --transform-json $(@D)/transform.json
+$(A)/v/%/model.vtu: $(A)/v/%/heart.vtu $(H)/halo.json $(H)/outer.vtu
+	$(ECGTWIN) remesh --halo $(H)/halo.json --heart $< -o $@ -q
+$(A)/v/%/heart_in_model.vtu $(A)/v/%/heart_in_model.nod: $(A)/v/%/model.vtu
+	$(ECGTWIN) extract $< --tissues $(HEART_TISSUES) -o $(A)/v/$*/heart_in_model.vtu -q
+$(A)/v/%/lf.json: $(A)/v/%/model.vtu $(REF)/electrodes.json
+	$(ECGTWIN) leadfield $< --electrodes $(REF)/electrodes.json -o $@ -q
+$(A)/v/%/activation_cv.vtu: $(A)/v/%/heart.vtu $(A)/stimuli.json
+	$(ECGTWIN) eikonal $< --stimuli $(A)/stimuli.json -o $@ -q
+$(A)/ecg/%_act.csv: $(A)/v/%/lf.json $(A)/activation.vtu $(A)/v/%/heart_in_model.nod
+	@mkdir -p $(@D)
+	$(ECGTWIN) ecg --weights $< --activation $(A)/activation.vtu --map $(A)/v/$*/heart_in_model.nod -o $@ -q
+$(A)/ecg/%_cv.csv: $(A)/v/%/lf.json $(A)/v/%/activation_cv.vtu $(A)/v/%/heart_in_model.nod
+	@mkdir -p $(@D)
+	$(ECGTWIN) ecg --weights $< --activation $(A)/v/$*/activation_cv.vtu --map $(A)/v/$*/heart_in_model.nod -o $@ -q
+$(A)/metrics.csv: $(A)/ecg/ref_act.csv $(A_ECGS)
+	$(ECGTWIN) compare $^ -o $@ -q
+anatomy: $(A_HEARTS) $(A_MODELS) $(A_MAPS) $(A_LFS) $(A_ACTS) $(A)/metrics.csv
+A_REPORT_INPUTS := $(A)/metrics.csv $(A)/ecg/ref_act.csv $(A_ECGS)
+else
+$(info study: `$(ECGTWIN) halo`/`remesh` not available: the anatomical-variation experiment is skipped)
+anatomy:
+A_REPORT_INPUTS :=
+endif

@@ -1,0 +1,244 @@
+#!/usr/bin/python3
+"""The study's HTML report: figures (PNG + SVG, figures/ beside the page), metric tables and
+the table of findings, all computed from the outputs of pipelines/study.mk (or the
+Snakefile) under --study. Usage:
+  /usr/bin/python3 pipelines/report.py --study study --model model.vtu -o study/report/report.html
+"""
+import argparse
+import glob
+import html
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import figures  # noqa: E402
+import findings  # noqa: E402
+from studyio import (LEADS, metric_matrix, potentials, read_activation, read_ecg,  # noqa: E402
+                     read_json, read_metrics, read_vtp_point_data, twelve_leads)
+
+HEAT = ["absvar_R_mv", "absvar_S_mv", "absvar_T_mv", "relvar_R", "relvar_S", "relvar_T"]
+
+
+class Page:
+    def __init__(self, out):
+        self.out, self.parts = out, []
+        self.figdir = os.path.join(os.path.dirname(out), "figures")
+
+    def h(self, level, text):
+        self.parts.append(f"<h{level}>{html.escape(text)}</h{level}>")
+
+    def p(self, text):
+        self.parts.append(f"<p>{html.escape(text)}</p>")
+
+    def fig(self, paths, caption):
+        png, svg = (os.path.relpath(p, os.path.dirname(self.out)) for p in paths)
+        self.parts.append(f'<figure><a href="{svg}"><img src="{png}" alt="{html.escape(caption)}">'
+                          f'</a><figcaption>{html.escape(caption)} (<a href="{svg}">SVG</a>)'
+                          "</figcaption></figure>")
+
+    def table(self, header, rows):
+        s = "<table><tr>" + "".join(f"<th>{html.escape(str(c))}</th>" for c in header) + "</tr>"
+        for r in rows:
+            s += "<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in r) + "</tr>"
+        self.parts.append(s + "</table>")
+
+    def base(self, name):
+        return os.path.join(self.figdir, name)
+
+    def write(self, title):
+        css = ("body{font-family:sans-serif;margin:2em;max-width:1300px}img{max-width:100%;"
+               "border:1px solid #ccc}table{border-collapse:collapse;margin:1em 0}"
+               "td,th{border:1px solid #999;padding:3px 6px;font-size:13px}")
+        doc = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}"
+               f"</title><style>{css}</style></head><body><h1>{html.escape(title)}</h1>"
+               + "\n".join(self.parts) + "</body></html>\n")
+        tmp = self.out + ".tmp"
+        with open(tmp, "w") as f:
+            f.write(doc)
+        os.replace(tmp, self.out)
+
+
+def fmt(x):
+    return "nan" if not np.isfinite(x) else f"{x:.3g}"
+
+
+def mean_table(page, metrics):
+    cols = ["rmse", "cc", "l2_mv", "absvar_R_mv", "absvar_S_mv", "absvar_T_mv"]
+    page.table(["variant"] + cols, [[v] + [fmt(metrics[v]["mean"][c]) for c in cols] for v in metrics])
+
+
+def experiment(page, name, metrics, ecg_of, t, ref, title):
+    """Envelope figure, heatmaps, mean-metric table of one experiment."""
+    vs = list(metrics)
+    page.fig(figures.envelopes(t, ref, [read_ecg(ecg_of(v))[1] for v in vs], title,
+                               page.base(f"{name}_envelope")),
+             f"{title}: the {len(vs)} variants (grey) and the reference (black)")
+    page.fig(figures.heatmaps({m: metric_matrix(metrics, m, vs) for m in HEAT}, vs,
+                              f"{title}: absvar and relvar of R, S, T", page.base(f"{name}_heatmap")),
+             f"{title}: absvar (mV) and relvar of the R, S, T peaks, variant × lead")
+    mean_table(page, metrics)
+
+
+def residual(page, study):
+    beats = sorted(glob.glob(os.path.join(study, "residual", "*", "beats.json")))
+    page.h(2, "Residual beat-to-beat variability of the shared recordings")
+    if not beats:
+        page.p("Skipped: no shared recordings (SHARED/data/ecg absent).")
+        return
+    rows = []
+    for b in beats:
+        j = read_json(b)
+        vm = j["variability_mean"]
+        rows.append([os.path.basename(os.path.dirname(b)), j["fs_hz"], j["beats_used"],
+                     fmt(vm["rms_deviation_uv"]), fmt(vm["mean_cc"]),
+                     fmt(vm["p5_p95_width_mean_uv"]), fmt(vm["envelope_width_max_uv"])])
+    page.table(["record", "fs (Hz)", "beats", "RMS deviation (µV)", "mean CC",
+                "p5–p95 width (µV)", "max envelope width (µV)"], rows)
+    for b in beats[:3]:
+        d = os.path.dirname(b)
+        env = {}
+        e = np.genfromtxt(os.path.join(d, "envelope.csv"), delimiter=",", names=True, dtype=None,
+                          encoding="utf-8")
+        for lead in LEADS:
+            m = e["lead"] == lead
+            if m.any():
+                env[lead] = {k: e[k][m] for k in ("min", "p5", "p95", "max")}
+                env[lead]["t"] = e["time_ms"][m]
+        t, mean = read_ecg(os.path.join(d, "mean.csv"))
+        name = os.path.basename(d)
+        page.fig(figures.band_envelope(t, env, mean, f"Residual variability: {name}",
+                                       page.base(f"residual_{name}")),
+                 f"{name}: beats' min–max (light grey) and 5–95 % (grey) envelope, mean beat (black)")
+
+
+def electrodes(page, study, t, ref):
+    E = os.path.join(study, "electrodes")
+    metrics = read_metrics(os.path.join(E, "metrics.csv"))
+    page.h(2, "Electrode placement")
+    experiment(page, "electrodes", metrics, lambda v: os.path.join(E, "ecg", v + ".csv"), t, ref,
+               "Electrode placement")
+    l2 = np.array([metrics[v]["mean"]["l2_norm"] for v in metrics])
+    page.fig(figures.envelopes(t, ref, [read_ecg(os.path.join(E, "ecg", v + ".csv"))[1] for v in metrics],
+                               "Electrode placement: ECGs coloured by normalised L2", page.base("electrodes_l2"),
+                               colours=l2, cmap_label="normalised L2 (mean over leads)"),
+             "ECGs of every electrode set coloured by the normalised L2 difference; reference black")
+    skin = read_vtp_point_data(os.path.join(study, "reference", "utc.vtp"), ("phi", "z"))
+    man = read_json(os.path.join(E, "all", "manifest.json"))
+    refel = [dict(name=e["name"], **e["utc"]) for e in read_json(os.path.join(study, "reference",
+                                                                              "electrodes.json"))["electrodes"]]
+    sets = []
+    for p in man["perturbations"]:
+        f = os.path.join(E, "sets", p["id"] + ".json")
+        if os.path.exists(f):
+            sets.append([dict(displacement_mm=p["displacement_mm"][e["name"]], **e["utc"])
+                         for e in read_json(f)["electrodes"]])
+    page.fig(figures.displacement_map(skin["phi"], skin["z"],
+                                      refel, sets, page.base("electrodes_map")),
+             "Reference electrodes (black) and their perturbed positions, coloured by displacement (mm)")
+    page.table(["set", "dz", "dphi", "max displacement (mm)", "mean displacement (mm)", "mean rmse"],
+               [[p["id"], p["dz"], p["dphi"], fmt(p["max_displacement_mm"]), fmt(p["mean_displacement_mm"]),
+                 fmt(metrics[p["id"]]["mean"]["rmse"]) if p["id"] in metrics else "not run"]
+                for p in man["perturbations"]])
+    return metrics, man
+
+
+def conductivity(page, study, t, ref):
+    C = os.path.join(study, "conductivity")
+    metrics = read_metrics(os.path.join(C, "metrics.csv"))
+    page.h(2, "Conductivity: tissue removals (the tissue takes the torso conductivity)")
+    experiment(page, "conductivity", metrics, lambda v: os.path.join(C, "ecg", v + ".csv"), t, ref,
+               "Tissue removal")
+    vs = list(metrics)
+    page.fig(figures.tissue_bars(vs, metric_matrix(metrics, "rmse", vs), metric_matrix(metrics, "cc", vs),
+                                 page.base("conductivity_bars")),
+             "Relative rmse and correlation coefficient per lead for every removed tissue")
+    return metrics
+
+
+def anatomy(page, study):
+    A = os.path.join(study, "anatomy")
+    page.h(2, "Anatomical variation (heart position, orientation, size; combined Sobol variants)")
+    mf = os.path.join(A, "metrics.csv")
+    if not os.path.exists(mf):
+        page.p("Not run: the halo remesher (`ecgtwin halo`, `ecgtwin remesh`) was not available.")
+        return None
+    metrics = read_metrics(mf)
+    ecg = lambda v: os.path.join(A, "ecg", v + ".csv")  # noqa: E731
+    t, ref = read_ecg(ecg("ref_act"))
+    page.p("Reference: the unmoved heart through the same halo remesher. '_act': the reference "
+           "activation reused node for node; '_cv': activation recomputed on the moved heart with "
+           "the prescribed conduction velocities (scaling variants).")
+    experiment(page, "anatomy", metrics, ecg, t, ref, "Anatomical variation")
+    for plan in ("plan_study.json", "plan_sobol.json"):
+        p = os.path.join(A, plan)
+        if os.path.exists(p) and read_json(p).get("refused"):
+            page.p(f"{plan}: refused by the clearance check: " +
+                   ", ".join(r.get("name", "?") for r in read_json(p)["refused"]))
+    return metrics
+
+
+def bspm(page, study, t, ref):
+    R = os.path.join(study, "reference")
+    lf = os.path.join(R, "lf_grid.json")
+    page.h(2, "Body-surface potential maps")
+    if not os.path.exists(lf):
+        page.p("Not computed (no grid lead weights).")
+        return
+    j = lambda name: LEADS.index(name)  # noqa: E731
+    qrs = (t >= 0) & (t <= 150)
+    tr = float(t[qrs][np.argmax(ref[qrs, j("II")])])
+    after = qrs & (t >= tr)
+    ts = float(t[after][np.argmin(ref[after, j("V4")])])
+    act = read_activation(os.path.join(R, "activation.vtu"))
+    names, phi = potentials(lf, act, [tr, ts])
+    # Check the method on the nine electrodes against the ECG verb.
+    n9, p9 = potentials(os.path.join(R, "lf.json"), act, [tr, ts])
+    mine = twelve_leads(n9, p9)
+    err = float(np.max(np.abs(mine - ref[[int(np.argmin(abs(t - tr))), int(np.argmin(abs(t - ts)))]].T)))
+    grid = read_json(lf.replace("lf_grid.json", "grid.json"))["grid"]
+    maps = [phi[:, k] - phi[:, k].mean() for k in range(2)]
+    page.fig(figures.bspm(grid["rows"], grid["columns"], maps,
+                          [f"R peak of II (t = {tr:.0f} ms)", f"S peak of V4 (t = {ts:.0f} ms)"],
+                          page.base("bspm")),
+             "Body-surface potentials (mean removed) on the unrolled torso, phi = W V_m")
+    page.p(f"phi = W V_m on a {grid['rows']}×{grid['columns']} skin grid from the lead weights of the grid "
+           f"(`ecgtwin leadfield`) and V_m of the AP template at the two instants; the same computation on "
+           f"the nine electrodes reproduces the `ecg` verb's leads to {err:.2e} mV.")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--study", required=True)
+    ap.add_argument("--model", default="")
+    ap.add_argument("-o", "--output", required=True)
+    a = ap.parse_args()
+    page = Page(a.output)
+    page.p(f"Model: {a.model}. Every number and figure below is computed from the run under "
+           f"{os.path.abspath(a.study)}.")
+    t, ref = read_ecg(os.path.join(a.study, "reference", "ecg.csv"))
+    page.h(2, "Findings: the study beside this run")
+    slot = len(page.parts)
+    residual(page, a.study)
+    am = anatomy(page, a.study)
+    cm = conductivity(page, a.study, t, ref)
+    em, man = electrodes(page, a.study, t, ref)
+    bspm(page, a.study, t, ref)
+    A = os.path.join(a.study, "anatomy", "ecg")
+    rows = [findings.tissue_row(cm, lambda v: os.path.join(a.study, "conductivity", "ecg", v + ".csv"),
+                                os.path.join(a.study, "reference", "ecg.csv"))]
+    rows += findings.lead_rows(am)
+    rows.append(findings.scaling_row(lambda v: os.path.join(A, v + ".csv"),
+                                     lambda v: am is not None and v in am))
+    rows.append(findings.electrode_row(em, man))
+    keep = page.parts
+    page.parts = []
+    page.table(["finding", "Zappon et al. 2024 (as quoted in the issues)", "this run", "agreement"],
+               [r for r in rows if r])
+    page.parts = keep[:slot] + page.parts + keep[slot:]
+    page.write("ecgtwin study report")
+
+
+if __name__ == "__main__":
+    main()

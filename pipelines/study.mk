@@ -1,0 +1,128 @@
+# The study of Zappon et al. (residual variability, anatomy, conductivity, electrodes) on
+# one heart-torso model, as GNU Make rules: one `ecgtwin` call per rule, every output
+# written atomically by the verb, so `make -j2` is safe, a second `make` does nothing and
+# deleting one variant's file rebuilds only what depends on it. Usage (docs/pipeline.md):
+#
+#   make -f pipelines/study.mk MODEL=model.vtu OUT=study ECGTWIN=build/apps/ecgtwin -j2
+#
+# Targets: all (default: every experiment and the report), reference, residual, anatomy,
+# conductivity, electrodes, report, clean.
+.DELETE_ON_ERROR:
+.SUFFIXES:
+SHELL := /bin/bash
+
+PIPELINES := $(patsubst %/,%,$(dir $(lastword $(MAKEFILE_LIST))))
+ECGTWIN ?= ecgtwin
+PYTHON ?= /usr/bin/python3
+MODEL ?= model.vtu
+STIMULI ?= $(MODEL:.vtu=_stimuli.json)
+OUT ?= study
+SHARED ?= ../shared
+# Reduced runs (tests): SUBSET=N keeps the first N variants of each experiment.
+SUBSET ?=
+pick = $(if $(SUBSET),$(wordlist 1,$(SUBSET),$1),$1)
+
+REF := $(OUT)/reference
+R := $(OUT)/residual
+A := $(OUT)/anatomy
+C := $(OUT)/conductivity
+E := $(OUT)/electrodes
+REPORT := $(OUT)/report/report.html
+
+.PHONY: all reference residual anatomy conductivity electrodes report clean
+all: report
+
+# ---- reference: skin coordinates, standard electrodes, activation, lead weights, ECG ----
+$(REF)/utc.vtp: $(MODEL)
+	@mkdir -p $(@D)
+	$(ECGTWIN) utc $(MODEL) -o $@ -q
+$(REF)/electrodes.json: $(REF)/utc.vtp
+	$(ECGTWIN) electrodes $< -o $@ -q
+$(REF)/activation.vtu: $(MODEL) $(STIMULI)
+	@mkdir -p $(@D)
+	$(ECGTWIN) eikonal $(MODEL) --stimuli $(STIMULI) -o $@ -q
+$(REF)/lf.json: $(MODEL) $(REF)/electrodes.json
+	$(ECGTWIN) leadfield $(MODEL) --electrodes $(REF)/electrodes.json -o $@ -q
+$(REF)/ecg.csv: $(REF)/lf.json $(REF)/activation.vtu
+	$(ECGTWIN) ecg --weights $< --activation $(REF)/activation.vtu -o $@ -q
+# Body-surface grid (rows x 2 rows skin points) and its lead weights, for the BSPM figure.
+BSPM_ROWS ?= 12
+$(REF)/grid.json: $(REF)/utc.vtp
+	$(ECGTWIN) electrodes $< -o $(REF)/grid_standard.json --grid $(BSPM_ROWS) --grid-output $@ -q
+$(REF)/lf_grid.json: $(MODEL) $(REF)/grid.json
+	$(ECGTWIN) leadfield $(MODEL) --electrodes $(REF)/grid.json -o $@ -q
+reference: $(REF)/ecg.csv $(REF)/lf_grid.json
+
+# ---- residual variability of the shared recordings (beats) ----
+RECORDS ?= $(sort $(wildcard $(SHARED)/data/ecg/*/*.hea))
+RECORD_NAMES := $(call pick,$(notdir $(RECORDS:.hea=)))
+ifeq ($(strip $(RECORDS)),)
+  $(info study: no recordings under $(SHARED)/data/ecg: the residual-variability experiment is skipped (set SHARED=...))
+endif
+define residual_rule
+$(R)/$(notdir $(1:.hea=))/beats.json $(R)/$(notdir $(1:.hea=))/mean.csv $(R)/$(notdir $(1:.hea=))/envelope.csv &: $(1)
+	@mkdir -p $$(@D)
+	$$(ECGTWIN) beats $(1) -o $(R)/$(notdir $(1:.hea=))/beats.json --mean $(R)/$(notdir $(1:.hea=))/mean.csv --envelope $(R)/$(notdir $(1:.hea=))/envelope.csv -q
+endef
+$(foreach r,$(RECORDS),$(if $(filter $(notdir $(r:.hea=)),$(RECORD_NAMES)),$(eval $(call residual_rule,$r))))
+R_FILES := $(foreach n,$(RECORD_NAMES),$(R)/$n/beats.json $(R)/$n/mean.csv $(R)/$n/envelope.csv)
+residual: $(R_FILES)
+
+# ---- conductivity: six tissue removals (the tissue gets the torso conductivity) ----
+TISSUES ?= blood lungs liver bone fat skin
+REMOVE_blood := lv_blood rv_blood la_blood ra_blood
+C_TISSUES := $(call pick,$(TISSUES))
+C_LFS := $(foreach t,$(C_TISSUES),$(C)/lf/$t.json)
+C_ECGS := $(foreach t,$(C_TISSUES),$(C)/ecg/$t.csv)
+$(C)/lf/%.json: $(MODEL) $(REF)/electrodes.json
+	@mkdir -p $(@D)
+	$(ECGTWIN) leadfield $(MODEL) --electrodes $(REF)/electrodes.json $(foreach t,$(or $(REMOVE_$*),$*),--remove-tissue $t) -o $@ -q
+$(C)/ecg/%.csv: $(C)/lf/%.json $(REF)/activation.vtu
+	@mkdir -p $(@D)
+	$(ECGTWIN) ecg --weights $< --activation $(REF)/activation.vtu -o $@ -q
+$(C)/metrics.csv: $(REF)/ecg.csv $(C_ECGS)
+	$(ECGTWIN) compare $^ -o $@ -q
+conductivity: $(C_LFS) $(C)/metrics.csv
+
+# ---- electrode placement: every perturbation of the electrodes ----
+# STEPS per direction: +-20% SI and +-10% circumferential in STEPS steps, V1-V4 up by 10%.
+# With the standard layout R, L, F leave the torso band under +-20% SI (docs/coords.md),
+# so by default only the precordial electrodes move; PERTURB_ONLY= moves all nine.
+STEPS ?= 2
+PERTURB_ONLY ?= V1,V2,V3,V4,V5,V6
+fmt_ids = $(shell awk 'BEGIN{for(k=1;k<=$(1);k++){d=$(2)*k/$(1); printf "$(3)+%.3f ", d; if ("$(4)"=="") printf "$(3)-%.3f ", d}}')
+E_IDS := $(call pick,$(sort $(call fmt_ids,$(STEPS),0.2,si) $(call fmt_ids,$(STEPS),0.1,circ) $(call fmt_ids,$(STEPS),0.1,v1v4up,up)))
+E_SETS := $(foreach i,$(E_IDS),$(E)/sets/$i.json)
+E_LFS := $(foreach i,$(E_IDS),$(E)/lf/$i.json)
+E_ECGS := $(foreach i,$(E_IDS),$(E)/ecg/$i.csv)
+# One call writes every perturbed set (staging, all/el_<id>.json) and the manifest; each
+# variant's own file sets/<id>.json is re-placed from its staged layout by its own rule.
+$(E)/all/manifest.json: $(REF)/utc.vtp
+	@mkdir -p $(@D)
+	$(ECGTWIN) electrodes $< -o $(E)/all/el.json --perturb --steps $(STEPS) $(if $(PERTURB_ONLY),--perturb-only $(PERTURB_ONLY)) --manifest $@ -q
+$(E)/sets/%.json: $(E)/all/manifest.json $(REF)/utc.vtp
+	@mkdir -p $(@D)
+	$(ECGTWIN) electrodes $(REF)/utc.vtp --layout $(E)/all/el_$*.json -o $@ -q
+$(E)/lf/%.json: $(E)/sets/%.json $(MODEL)
+	@mkdir -p $(@D)
+	$(ECGTWIN) leadfield $(MODEL) --electrodes $< -o $@ -q
+$(E)/ecg/%.csv: $(E)/lf/%.json $(REF)/activation.vtu
+	@mkdir -p $(@D)
+	$(ECGTWIN) ecg --weights $< --activation $(REF)/activation.vtu -o $@ -q
+$(E)/metrics.csv: $(REF)/ecg.csv $(E_ECGS)
+	$(ECGTWIN) compare $^ -o $@ -q
+electrodes: $(E_SETS) $(E_LFS) $(E)/metrics.csv
+
+include $(PIPELINES)/anatomy.mk
+
+# ---- figures and the HTML page ----
+REPORT_INPUTS := $(REF)/ecg.csv $(REF)/lf_grid.json $(C)/metrics.csv $(E)/metrics.csv $(E)/all/manifest.json \
+  $(R_FILES) $(A_REPORT_INPUTS) $(PIPELINES)/report.py $(PIPELINES)/findings.py $(PIPELINES)/figures.py $(PIPELINES)/studyio.py
+$(REPORT): $(REPORT_INPUTS)
+	@mkdir -p $(@D)
+	$(PYTHON) $(PIPELINES)/report.py --study $(OUT) --model $(MODEL) -o $@
+	@echo "study: report $(abspath $@)"
+report: $(REPORT)
+
+clean:
+	rm -rf $(OUT)

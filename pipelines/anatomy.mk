@@ -42,7 +42,9 @@ COHORT_VARIANTS :=
 -include $(A)/plan_sobol.mk
 A_SOBOL := $(COHORT_VARIANTS)
 
-ANATOMY_VARIANTS ?= $(call pick,$(A_STUDY)) $(call pick,$(A_SOBOL))
+STUDY_VARIANTS ?= $(call pick,$(A_STUDY))
+SOBOL_VARIANTS ?= $(call pick,$(A_SOBOL))
+ANATOMY_VARIANTS ?= $(STUDY_VARIANTS) $(SOBOL_VARIANTS)
 A_CV := $(foreach v,$(ANATOMY_VARIANTS),$(if $(filter cv,$(COHORT_SOURCES_$v)),$v))
 A_HEARTS := $(foreach v,ref $(ANATOMY_VARIANTS),$(A)/v/$v/heart.vtu)
 A_MODELS := $(foreach v,ref $(ANATOMY_VARIANTS),$(A)/v/$v/model.vtu)

@@ -1,0 +1,69 @@
+"""pipelines/study.mk on the tiny model with a reduced set (SUBSET=2: two variants per
+experiment, two recordings): `make -j2` builds everything and the report; a second run is
+up to date (`make -q` exits 0); deleting one variant's ECG makes `make -n` list exactly its
+own ECG, its experiment's metrics and the report (no lead field, no other ECG); the report
+passes the Chromium checks (check_report.py)."""
+import os
+import re
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import check_report  # noqa: E402
+
+exe = os.environ["ECGTWIN"]
+src = os.environ["ECGTWIN_SOURCE_DIR"]
+shared = os.environ.get("ECGTWIN_SHARED", os.path.join(src, "..", "shared"))
+args = ["make", "-f", os.path.join(src, "pipelines", "study.mk"), f"ECGTWIN={exe}",
+        f"MODEL={os.path.join(src, 'meshes', 'tiny.vtu')}", "OUT=study", f"SHARED={shared}",
+        "SUBSET=2", "STUDY_VARIANTS=rot-pa+10 sca-10", "SOBOL=1", "BSPM_ROWS=6"]
+
+
+def make(*extra, expect=0):
+    p = subprocess.run(args + list(extra), capture_output=True, text=True)
+    if expect is not None and p.returncode != expect:
+        sys.exit(f"make {' '.join(extra)}: exit {p.returncode}, expected {expect}\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}")
+    return p
+
+
+if os.path.exists("study"):
+    subprocess.run(["rm", "-rf", "study"], check=True)
+t0 = time.time()
+make("-j2")
+t_build = time.time() - t0
+report = "study/report/report.html"
+assert os.path.isfile(report)
+make("-q")                                   # nothing left to do
+p = make("-n")
+cmds = [l for l in p.stdout.splitlines() if l.startswith(exe) or l.startswith("/usr/bin/python3 ")]
+assert not cmds, f"second make would run: {cmds}"
+
+# Delete one electrode variant's ECG: only it, its metrics and the report are redone.
+ecgs = sorted(os.listdir("study/electrodes/ecg"))
+assert len(ecgs) == 2, ecgs
+victim = os.path.join("study/electrodes/ecg", ecgs[0])
+os.remove(victim)
+make("-q", expect=1)
+cmds = [l for l in make("-n").stdout.splitlines() if l.startswith(exe) or l.startswith("/usr/bin/python3 ")]
+verbs = [re.search(r"ecgtwin (\w+)|report\.py", c).group(0).split()[-1] for c in cmds]
+assert sorted(verbs) == ["compare", "ecg", "report.py"], cmds
+assert any(c.split()[1] == "ecg" and victim in c for c in cmds), cmds
+assert all("leadfield" not in c for c in cmds)
+make("-j2")
+assert os.path.isfile(victim)
+make("-q")
+
+# A lead field deleted: its ECG follows, the other variants do not (not rebuilt here).
+lfs = sorted(f for f in os.listdir("study/conductivity/lf") if f.endswith(".json"))
+os.remove(os.path.join("study/conductivity/lf", lfs[-1]))
+cmds = [l for l in make("-n").stdout.splitlines() if l.startswith(exe)]
+assert len([c for c in cmds if " leadfield " in c]) == 1 and len([c for c in cmds if " ecg " in c]) == 1, cmds
+
+have_anatomy = os.path.exists("study/anatomy/metrics.csv")
+figs = ("conductivity_envelope", "conductivity_heatmap", "conductivity_bars", "electrodes_envelope",
+        "electrodes_heatmap", "electrodes_map", "electrodes_l2", "bspm")
+if have_anatomy:
+    figs += ("anatomy_envelope", "anatomy_heatmap")
+check_report.check(report, figs)
+print(f"make pipeline on tiny: {t_build:.0f} s; anatomy {'run' if have_anatomy else 'skipped (no remesh verb)'}")

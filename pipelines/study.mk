@@ -18,6 +18,10 @@ MODEL ?= model.vtu
 STIMULI ?= $(MODEL:.vtu=_stimuli.json)
 OUT ?= study
 SHARED ?= ../shared
+# One BLAS thread per job (make -j runs jobs in parallel), as Snakemake does: the lead
+# weights then come out bit-identical from both pipelines.
+OPENBLAS_NUM_THREADS ?= 1
+export OPENBLAS_NUM_THREADS
 # Reduced runs (tests): SUBSET=N keeps the first N variants of each experiment.
 SUBSET ?=
 pick = $(if $(SUBSET),$(wordlist 1,$(SUBSET),$1),$1)

@@ -1,3 +1,4 @@
 # The study pipelines on the tiny model (reduced sets) and the report in headless Chromium.
 ecgtwin_add_python_test(NAME pipeline_make_tiny SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/make_tiny.py")
-set_tests_properties(pipeline_make_tiny PROPERTIES TIMEOUT 300)
+ecgtwin_add_python_test(NAME pipeline_snakemake_tiny SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/snakemake_tiny.py")
+set_tests_properties(pipeline_make_tiny pipeline_snakemake_tiny PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -3,10 +3,6 @@
 #include "common.h"
 #include "forward/ecg_simulation.h"
 #include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
-#include "geometry/mesh_hash.h"
-#include "geometry/submesh.h"
 
 namespace ecgtwin::cli {
 
@@ -28,25 +24,7 @@ void verb_ecg(CLI::App& app) {
   sub->callback([c, o] {
     const LeadWeights lw = read_lead_weights(o->weights);
     const ApTemplate ap = o->ap.empty() ? ApTemplate{} : read_ap_template(o->ap);
-    const TetMesh act = read_mesh(o->activation);
-    const auto it = act.point_data.find("activation");
-    if (it == act.point_data.end() || it->second.cols() != 1)
-      throw FormatError(o->activation, "no point data array 'activation'");
-    Eigen::VectorXd T;
-    if (o->map.empty()) {
-      if (mesh_hash(act) != lw.mesh_hash)
-        throw AlgorithmError(o->activation + ": not the mesh of the lead weights " + o->weights +
-                             " (hash mismatch); give --map for a submesh");
-      T = it->second.col(0);
-    } else {
-      const Eigen::VectorXi map = read_index_map(o->map);
-      if (map.size() != act.V.rows())
-        throw FormatError(o->map, "has " + std::to_string(map.size()) + " entries, the activation mesh " +
-                                      std::to_string(act.V.rows()) + " nodes");
-      const int n = map.size() ? map.maxCoeff() + 1 : 0;
-      T = Eigen::VectorXd::Constant(std::max(n, lw.heart_nodes.empty() ? 0 : lw.heart_nodes.back() + 1), NAN);
-      for (Eigen::Index i = 0; i < map.size(); ++i) T[map[i]] = it->second(i, 0);
-    }
+    const Eigen::VectorXd T = read_model_activation(o->activation, o->map, lw);
     const analysis::Ecg e = simulate_ecg(lw, T, ap, o->ecg);
     write_atomically(c->output, [&](std::ostream& os) { analysis::write_ecg_csv(os, e); });
     log(*c, "ecg", "wrote " + c->output + " (" + std::to_string(e.samples()) + " samples)");

@@ -2,6 +2,7 @@
 // velocities (docs/forward_eikonal.md).
 #include "common.h"
 #include "forward/eikonal_activation.h"
+#include "forward/eikonal_breakthrough.h"
 #include "forward/eikonal_dat.h"
 #include "geometry/io/read_mesh.h"
 
@@ -47,6 +48,7 @@ void verb_eikonal(CLI::App& app) {
     const auto start = std::chrono::steady_clock::now();
     const Activation a = compute_activation(mesh, tags, table, sites, o);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto sites_epi = breakthrough_sites(mesh, tags, a.time);
     mesh.point_data["activation"] = a.time;
     write_mesh(c->output, mesh);
     if (!dat->empty()) write_dat(*dat, a.time);
@@ -54,8 +56,14 @@ void verb_eikonal(CLI::App& app) {
     m << "total activation time " << a.last - a.first << " ms (" << a.first << " to " << a.last
       << " ms); last activated: node " << a.last_node << " in " << a.last_region << "; " << a.active_nodes
       << " nodes activated, " << a.passive_nodes << " passive, " << a.unreached_nodes << " unreached; "
-      << a.stats.rounds << " rounds, " << secs << " s";
+      << a.stats.rounds << " rounds, " << secs << " s; " << sites_epi.size() << " epicardial breakthrough sites";
     log(*c, "eikonal", m.str());
+    for (const auto& b : sites_epi) {
+      std::ostringstream l;
+      l << "breakthrough at " << b.time_ms << " ms: node " << b.node << " (" << b.xyz.x() << ", " << b.xyz.y() << ", "
+        << b.xyz.z() << ") mm";
+      log(*c, "eikonal", l.str());
+    }
     if (c->json) {
       nlohmann::json j = {{"units", {{"time", "ms"}, {"position", "mm"}, {"wall", "s"}}},
                           {"first_ms", a.first}, {"last_ms", a.last}, {"total_ms", a.last - a.first},
@@ -63,6 +71,9 @@ void verb_eikonal(CLI::App& app) {
                           {"last_position", {mesh.V(a.last_node, 0), mesh.V(a.last_node, 1), mesh.V(a.last_node, 2)}},
                           {"active_nodes", a.active_nodes}, {"passive_nodes", a.passive_nodes},
                           {"unreached_nodes", a.unreached_nodes}, {"rounds", a.stats.rounds}, {"wall", secs}};
+      j["breakthroughs"] = nlohmann::json::array();
+      for (const auto& b : sites_epi)
+        j["breakthroughs"].push_back({{"node", b.node}, {"time_ms", b.time_ms}, {"xyz", {b.xyz.x(), b.xyz.y(), b.xyz.z()}}});
       std::cout << j.dump(1) << '\n';
     }
   });

@@ -68,5 +68,53 @@ TEST(Sources, IgbLayout) {
   EXPECT_EQ(v, vm(3, 2));
 }
 
+TEST(Sources, IgbRoundTripAndRefusals) {
+  Eigen::VectorXd act(5);
+  act << 0, 1.5, 2, 3, 8;
+  SourceTimes t;
+  t.start = 2;
+  t.step = 0.5;
+  t.count = 9;
+  const Eigen::MatrixXf vm = transmembrane_sources(act, ApTemplate{}, t);
+  write_igb("rt.igb", vm, t);
+  const IgbSeries r = read_igb("rt.igb");
+  EXPECT_TRUE(r.data == vm); // bit-identical floats
+  EXPECT_EQ(r.times.count, 9);
+  EXPECT_DOUBLE_EQ(r.times.start, 2);
+  EXPECT_DOUBLE_EQ(r.times.step, 0.5);
+  EXPECT_EQ(r.units, "mV");
+  EXPECT_EQ(r.time_units, "ms");
+  // A big-endian double file written by hand (as openCARP may write it), 2 samples x 3.
+  {
+    std::string h = "x:3 y:1 z:1 t:2 type:double systeme:big_endian org_t:0 dim_t:4 unites:mV";
+    h += std::string(1024 - h.size(), ' ');
+    std::ofstream os("be.igb", std::ios::binary);
+    os << h;
+    for (int i = 0; i < 6; ++i) {
+      const double d = -85.0 + 10 * i;
+      unsigned char b[8];
+      std::memcpy(b, &d, 8);
+      for (int k = 7; k >= 0; --k) os.put(char(b[k]));
+    }
+  }
+  const IgbSeries be = read_igb("be.igb");
+  ASSERT_EQ(be.data.rows(), 2);
+  ASSERT_EQ(be.data.cols(), 3);
+  EXPECT_EQ(be.data(1, 2), -35.0f);
+  EXPECT_DOUBLE_EQ(be.times.step, 4.0); // dim_t / (t - 1) without inc_t
+  // Truncated body, missing type, longer body: FormatError naming the file.
+  const std::string full = read_file("rt.igb");
+  for (const std::string& bad : {full.substr(0, full.size() - 3), std::string(full).replace(full.find("type:float"), 10, "tipe:float"),
+                                 full + "1234"}) {
+    { std::ofstream os("bad.igb", std::ios::binary); os << bad; }
+    try {
+      read_igb("bad.igb");
+      ADD_FAILURE() << "no error";
+    } catch (const FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.igb"), std::string::npos) << e.what();
+    }
+  }
+}
+
 } // namespace
 } // namespace ecgtwin

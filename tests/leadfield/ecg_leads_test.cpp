@@ -1,6 +1,7 @@
 // The 12 leads from electrode potentials, checked against hand-computed values, and the
 // W·V_m product against a direct loop.
 #include "forward/ecg_leads.h"
+#include "forward/ecg_simulation.h"
 #include "geometry/errors.h"
 
 #include <gtest/gtest.h>
@@ -44,4 +45,28 @@ TEST(ElectrodePotentials, MatrixProductPerInstant) {
     EXPECT_DOUBLE_EQ(phi(k, 1), 4 * t + 3 * t * t);
   }
   EXPECT_THROW(electrode_potentials(W, vm, 4.0, 0.0), UsageError);
+}
+
+TEST(SimulateEcg, BlockedProductEqualsPerInstantLoop) {
+  // simulate_ecg (node blocks, vectorised AP) against electrode_potentials with the
+  // scalar ApTemplate::value, on random weights over 1000 heart nodes (several blocks).
+  LeadWeights lw;
+  lw.electrodes = {"R", "L", "F", "V1", "V2", "V3", "V4", "V5", "V6"};
+  const int H = 1000;
+  for (int h = 0; h < H; ++h) lw.heart_nodes.push_back(2 * h + 1);
+  lw.W = RowMatrix::Random(9, H);
+  Eigen::VectorXd act = Eigen::VectorXd::Constant(2 * H + 1, NAN);
+  for (int h = 0; h < H; ++h) act[2 * h + 1] = 3.0 + 70.0 * double((h * 7919) % H) / H;
+  const ApTemplate ap;
+  EcgOptions o;
+  o.duration_ms = 450;
+  o.dt_ms = 0.5;
+  const analysis::Ecg e = simulate_ecg(lw, act, ap, o);
+  const VmAt vm = [&](double t, Eigen::VectorXd& v) {
+    for (int h = 0; h < H; ++h) v[h] = ap.value(t - act[2 * h + 1], ap.apd(act[2 * h + 1], 3.0));
+  };
+  const analysis::Ecg ref = twelve_leads(lw.electrodes, electrode_potentials(lw.W, vm, 450, 0.5), 0.5);
+  ASSERT_EQ(e.mv.rows(), 901);
+  EXPECT_LT((e.mv - ref.mv).cwiseAbs().maxCoeff(), 1e-10 * ref.mv.cwiseAbs().maxCoeff());
+  EXPECT_GT(ref.mv.cwiseAbs().maxCoeff(), 1.0);
 }

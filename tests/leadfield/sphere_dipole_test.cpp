@@ -29,41 +29,6 @@ Tensors iso(const TetMesh& m, double s) {
   return S;
 }
 
-// A smooth current dipole: uniform impressed current density over the tets whose
-// centroid lies within `radius` of `centre`, scaled so that its moment is p. Outside a
-// uniformly polarised ball the potential is exactly that of a point dipole at the ball's
-// centre; with the discrete ball we use its volume centroid, which cancels the
-// quadrupole term. Returns the rhs b_j = ∫ J·∇φ_j and sets `where` to that centroid.
-Eigen::VectorXd ball_dipole_rhs(const TetMesh& m, const Eigen::Vector3d& centre, double radius,
-                                const Eigen::Vector3d& moment, Eigen::Vector3d& where) {
-  std::vector<Eigen::Index> in;
-  double vol_sum = 0;
-  Eigen::Vector3d c_sum = Eigen::Vector3d::Zero();
-  for (Eigen::Index t = 0; t < m.T.rows(); ++t) {
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (int a = 0; a < 4; ++a) c += m.V.row(m.T(t, a)).transpose() / 4;
-    if ((c - centre).norm() > radius) continue;
-    Eigen::Matrix<double, 4, 3> G;
-    double vol;
-    tet_gradients(m.V.row(m.T(t, 0)).transpose(), m.V.row(m.T(t, 1)).transpose(),
-                  m.V.row(m.T(t, 2)).transpose(), m.V.row(m.T(t, 3)).transpose(), G, vol);
-    in.push_back(t);
-    vol_sum += vol;
-    c_sum += vol * c;
-  }
-  where = c_sum / vol_sum;
-  const Eigen::Vector3d J = moment / vol_sum;
-  Eigen::VectorXd b = Eigen::VectorXd::Zero(m.V.rows());
-  for (const Eigen::Index t : in) {
-    Eigen::Matrix<double, 4, 3> G;
-    double vol;
-    tet_gradients(m.V.row(m.T(t, 0)).transpose(), m.V.row(m.T(t, 1)).transpose(),
-                  m.V.row(m.T(t, 2)).transpose(), m.V.row(m.T(t, 3)).transpose(), G, vol);
-    for (int a = 0; a < 4; ++a) b[m.T(t, a)] += vol * J.dot(G.row(a));
-  }
-  return b;
-}
-
 // Relative L2 error of the FEM surface potential (direct solve), both sides mean-free.
 double sphere_error(int n) {
   const TetMesh m = make_ball(n, R);

@@ -1,0 +1,131 @@
+// Lead-field set-up and solves on a block "torso" of (n+1)³ nodes (n = 99: 1M nodes)
+// whose central cube (a fraction of the nodes, default 0.5) is anisotropic heart
+// muscle, the rest torso with two lung slabs; then the 600 ms ECG from the heart's lead
+// weights, and in the same run the alternative of one forward solve per sample
+// (K φ = −K_i V_m(t), batched 32 samples per CHOLMOD solve as `ecgtwin bspm` does; a
+// few batches timed, the 601-sample total extrapolated). Prints JSON.
+// usage: bench_leadfield [n=99] [heart_fraction=0.5] [forward_batches=2]
+#include "forward/ecg_simulation.h"
+#include "forward/leadfield.h"
+#include "geometry/make_block.h"
+#include "geometry/mesh_hash.h"
+
+#include <nlohmann/json.hpp>
+#include <sys/resource.h>
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <numeric>
+#include <set>
+
+using namespace ecgtwin;
+
+namespace {
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+double cpu() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+double peak_gib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / (1024.0 * 1024.0);
+}
+} // namespace
+
+int main(int argc, char** argv) {
+  const int n = argc > 1 ? std::atoi(argv[1]) : 99;
+  const double frac = argc > 2 ? std::atof(argv[2]) : 0.5;
+  const int batches = argc > 3 ? std::atoi(argv[3]) : 2;
+  const double L = 2.0 * n; // 2 mm spacing
+  BlockOptions bo;
+  bo.nx = bo.ny = bo.nz = n;
+  bo.size = Eigen::Vector3d(L, L, L);
+  TetMesh m = make_block(bo);
+  const double half = 0.5 * L * std::cbrt(frac); // half-width of the heart cube
+  const Eigen::Vector3d c(L / 2, L / 2, L / 2);
+  m.fibre.resize(m.T.rows(), 3);
+  for (Eigen::Index t = 0; t < m.T.rows(); ++t) {
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
+    for (int a = 0; a < 4; ++a) x += m.V.row(m.T(t, a)).transpose() / 4;
+    const Eigen::Vector3d d = x - c;
+    const bool heart = d.cwiseAbs().maxCoeff() < half;
+    m.tag[t] = heart ? 1 : (std::abs(d.x()) > 0.8 * L / 2 && std::abs(d.z()) < L / 4 ? 7 : 12);
+    const double a = std::atan2(d.y(), d.x()) + d.z() / L;
+    m.fibre.row(t) = Eigen::RowVector3d(-std::sin(a), std::cos(a), 0.3).normalized();
+  }
+  const TagTable tags = default_tag_table();
+  const Conductivities cond = conductivity_table("study-a");
+  nlohmann::json out;
+  out["units"] = {{"time", "s"}, {"memory", "GiB"}};
+  out["nodes"] = m.V.rows();
+  out["tets"] = m.T.rows();
+
+  double w0 = now(), c0 = cpu();
+  const SparseMatrix K = assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, cond, HeartPart::bulk));
+  const SparseMatrix Ki = assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, cond, HeartPart::intra));
+  out["assembly"] = {{"wall", now() - w0}, {"cpu", cpu() - c0}};
+  // Nine electrodes on the faces of the block (surface nodes).
+  auto node_at = [&](double x, double y, double z) {
+    Eigen::Index i;
+    (m.V.rowwise() - Eigen::RowVector3d(x, y, z)).rowwise().squaredNorm().minCoeff(&i);
+    return int(i);
+  };
+  std::vector<int> el = {node_at(0, L / 2, 0.8 * L), node_at(L, L / 2, 0.8 * L), node_at(L / 2, L / 2, 0)};
+  for (int k = 0; k < 6; ++k) el.push_back(node_at(0.3 * L + 0.08 * L * k, 0, 0.5 * L));
+  w0 = now(), c0 = cpu();
+  const GroundedCholesky solver(K, el[0]);
+  out["factorisation"] = {{"wall", now() - w0}, {"cpu", cpu() - c0}};
+  w0 = now(), c0 = cpu();
+  const Eigen::MatrixXd Z = lead_fields(solver, el);
+  out["nine_solves"] = {{"wall", now() - w0}, {"cpu", cpu() - c0}};
+  out["peak_after_setup_gib"] = peak_gib();
+
+  // Lead weights of the heart and a synthetic activation (a front from one corner, 80 ms).
+  LeadWeights lw;
+  lw.electrodes = {"R", "L", "F", "V1", "V2", "V3", "V4", "V5", "V6"};
+  std::set<int> hs;
+  for (Eigen::Index t = 0; t < m.T.rows(); ++t)
+    if (m.tag[t] == 1) for (int a = 0; a < 4; ++a) hs.insert(m.T(t, a));
+  lw.heart_nodes.assign(hs.begin(), hs.end());
+  lw.W = lead_weights(Z, Ki, lw.heart_nodes);
+  Eigen::VectorXd act = Eigen::VectorXd::Constant(m.V.rows(), NAN);
+  const Eigen::RowVector3d corner = (c - Eigen::Vector3d::Constant(half)).transpose();
+  for (int h : lw.heart_nodes) act[h] = (m.V.row(h) - corner).norm() / (2 * std::sqrt(3.0) * half) * 80.0;
+  out["heart_nodes"] = lw.heart_nodes.size();
+  EcgOptions eo; // 600 ms at 1 ms
+  w0 = now(), c0 = cpu();
+  const analysis::Ecg ecg = simulate_ecg(lw, act, ApTemplate{}, eo);
+  const double t_ecg = now() - w0;
+  out["ecg_600ms_lead_weights"] = {{"wall", t_ecg}, {"cpu", cpu() - c0}, {"samples", ecg.samples()},
+                                   {"II_max_mv", ecg.mv.col(1).maxCoeff()}};
+
+  // The alternative: one forward solve per sample, 32 samples per batch.
+  const ApTemplate ap;
+  const double tmin = 0;
+  const Eigen::Index B = 32;
+  Eigen::MatrixXd vm = Eigen::MatrixXd::Constant(m.V.rows(), B, ap.rest);
+  double check = 0;
+  w0 = now(), c0 = cpu();
+  for (int b = 0; b < batches; ++b) {
+    for (Eigen::Index j = 0; j < B; ++j)
+      for (int h : lw.heart_nodes) vm(h, j) = ap.value(double(b * B + j) + 20 - act[h], ap.apd(act[h], tmin));
+    const Eigen::MatrixXd x = solver.solve(-(Ki * vm));
+    for (Eigen::Index j = 0; j < B; ++j) {
+      // Reciprocity check on the way: F - R of the direct solve against the ECG's lead II.
+      const double ii = x(el[2], j) - x(el[0], j);
+      check = std::max(check, std::abs(ii - ecg.mv(b * B + j + 20, 1)) / ecg.mv.col(1).cwiseAbs().maxCoeff());
+    }
+  }
+  const double t_fwd = (now() - w0) / double(batches * B);
+  out["forward_solve_per_sample"] = {{"wall", t_fwd}, {"cpu", (cpu() - c0) / double(batches * B)},
+                                     {"batch", B}, {"timed_samples", batches * B},
+                                     {"extrapolated_601_wall", 601 * t_fwd},
+                                     {"lead_II_rel_diff_to_lead_weights", check}};
+  out["ratio_forward_over_lead_weights"] = 601 * t_fwd / t_ecg;
+  out["peak_gib"] = peak_gib();
+  std::cout << out.dump(1) << std::endl;
+}

@@ -1,0 +1,212 @@
+#include "forward/bspm.h"
+
+#include "forward/ecg_simulation.h"
+#include "forward/leadfield.h"
+#include "geometry/boundary.h"
+#include "geometry/errors.h"
+#include "geometry/atomic_file.h"
+#include "geometry/io/read_mesh.h"
+#include "geometry/mesh_hash.h"
+#include "forward/sources.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+namespace ecgtwin {
+namespace {
+
+std::string format_ms(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", t);
+  return buf;
+}
+
+/// Index of electrode `name` in the lead weights, or -1.
+long electrode_index(const LeadWeights& lw, const std::string& name) {
+  const auto it = std::find(lw.electrodes.begin(), lw.electrodes.end(), name);
+  return it == lw.electrodes.end() ? -1 : long(it - lw.electrodes.begin());
+}
+
+/// The time of a lead's extremum within its window (sample times of the ECG).
+BspmInstant find_extremum(const analysis::Ecg& ecg, const LeadExtremum& x, double tmin, double tmax) {
+  const int col = ecg.lead_index(analysis::canonical_lead_name(x.lead));
+  if (col < 0) throw AlgorithmError("bspm: unknown lead '" + x.lead + "' (the 12 standard leads are available)");
+  const double from = std::isnan(x.from_ms) ? tmin : x.from_ms, to = std::isnan(x.to_ms) ? tmax + 10 : x.to_ms;
+  const double dt = 1000.0 / ecg.fs_hz;
+  long best = -1;
+  for (long k = 0; k < ecg.samples(); ++k) {
+    const double t = ecg.t0_ms + double(k) * dt;
+    if (t < from - 1e-9 || t > to + 1e-9) continue;
+    const double v = ecg.mv(k, col);
+    if (best < 0 || (x.max ? v > ecg.mv(best, col) : v < ecg.mv(best, col))) best = k;
+  }
+  if (best < 0)
+    throw UsageError("bspm: the window " + format_ms(from) + "-" + format_ms(to) + " ms of " + x.lead +
+                     " holds no ECG sample");
+  BspmInstant in;
+  in.lead = ecg.leads[size_t(col)];
+  in.kind = x.max ? "max" : "min";
+  in.name = "phi_" + in.lead + "_" + in.kind;
+  in.time_ms = ecg.t0_ms + double(best) * dt;
+  in.lead_mv = ecg.mv(best, col);
+  in.from_ms = from;
+  in.to_ms = to;
+  return in;
+}
+
+} // namespace
+
+LeadExtremum parse_lead_extremum(const std::string& spec) {
+  LeadExtremum x;
+  const auto c1 = spec.find(':');
+  const auto c2 = c1 == std::string::npos ? c1 : spec.find(':', c1 + 1);
+  const std::string kind = c1 == std::string::npos ? "" : spec.substr(c1 + 1, c2 == std::string::npos ? c2 : c2 - c1 - 1);
+  if (c1 == 0 || (kind != "max" && kind != "min"))
+    throw UsageError("'" + spec + "': expected LEAD:max or LEAD:min, optionally :FROM-TO (ms)");
+  x.lead = spec.substr(0, c1);
+  x.max = kind == "max";
+  if (c2 != std::string::npos) {
+    const std::string w = spec.substr(c2 + 1);
+    char* end = nullptr;
+    x.from_ms = std::strtod(w.c_str(), &end);
+    if (end == w.c_str() || *end != '-') throw UsageError("'" + spec + "': the window must be FROM-TO in ms");
+    const char* rest = end + 1;
+    x.to_ms = std::strtod(rest, &end);
+    if (end == rest || *end != '\0' || !(x.to_ms >= x.from_ms))
+      throw UsageError("'" + spec + "': the window must be FROM-TO in ms with FROM <= TO");
+  }
+  return x;
+}
+
+BodySurfacePotentials body_surface_potentials(const TetMesh& model, const TagTable& tags, const LeadWeights& lw,
+                                              const Eigen::VectorXd& activation, const ApTemplate& ap,
+                                              const BspmOptions& o) {
+  if (mesh_hash(model) != lw.mesh_hash)
+    throw AlgorithmError("bspm: the model is not the mesh of the lead weights (hash mismatch)");
+  if (o.reference != "wct" && o.reference != "mean" && o.reference != "ground")
+    throw UsageError("bspm: reference must be wct, mean or ground, not '" + o.reference + "'");
+  std::vector<long> wct;
+  if (o.reference == "wct")
+    for (const char* e : {"R", "L", "F"}) {
+      const long i = electrode_index(lw, e);
+      if (i < 0) throw AlgorithmError(std::string("bspm: the lead weights have no electrode ") + e +
+                                      " for Wilson's central terminal; use --reference mean");
+      wct.push_back(lw.electrode_nodes[size_t(i)]);
+    }
+  BodySurfacePotentials out;
+
+  // Activation and APD on the heart nodes (the columns of W), checked as for the ECG.
+  const Eigen::Index H = Eigen::Index(lw.heart_nodes.size());
+  Eigen::VectorXd T(H), apd(H);
+  for (Eigen::Index h = 0; h < H; ++h) {
+    const int node = lw.heart_nodes[size_t(h)];
+    T[h] = node < activation.size() ? activation[node] : NAN;
+    if (!std::isfinite(T[h])) throw AlgorithmError("bspm: heart node " + std::to_string(node) + " has no activation time");
+  }
+  const double tmin = H ? T.minCoeff() : 0, tmax = H ? T.maxCoeff() : 0;
+  for (Eigen::Index h = 0; h < H; ++h) apd[h] = ap.apd(T[h], tmin);
+
+  // The instants.
+  std::set<std::string> names;
+  auto add = [&](const BspmInstant& in) {
+    if (!(in.time_ms >= 0)) throw UsageError("bspm: instant " + format_ms(in.time_ms) + " ms is negative");
+    if (!names.insert(in.name).second) throw UsageError("bspm: instant " + in.name + " asked twice");
+    out.instants.push_back(in);
+  };
+  for (double t : o.times_ms) {
+    BspmInstant in;
+    in.kind = "time";
+    in.time_ms = t;
+    in.name = "phi_t" + format_ms(t) + "ms";
+    add(in);
+  }
+  if (!o.extrema.empty()) {
+    EcgOptions eo;
+    eo.duration_ms = o.ecg_duration_ms;
+    eo.dt_ms = o.ecg_dt_ms;
+    out.ecg = simulate_ecg(lw, activation, ap, eo);
+    for (const auto& x : o.extrema) add(find_extremum(out.ecg, x, tmin, tmax));
+  }
+  std::vector<double> times;
+  for (const auto& in : out.instants) times.push_back(in.time_ms);
+  long series = 0;
+  if (o.series_dt_ms > 0) {
+    series = long(std::floor(o.ecg_duration_ms / o.series_dt_ms + 1e-9)) + 1;
+    for (long s = 0; s < series; ++s) times.push_back(double(s) * o.series_dt_ms);
+  }
+  if (times.empty()) throw UsageError("bspm: no instant asked (give times, lead extrema or a series step)");
+
+  // The skin: the outer boundary of the whole model.
+  std::vector<int> all(model.tag.data(), model.tag.data() + model.tag.size());
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  Eigen::VectorXi skin;
+  out.skin = to_surface(model, boundary_of(model, all), &skin);
+
+  // One factorisation, grounded at the lead weights' reference node; batches of solves.
+  const SparseMatrix K = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, lw.conductivities,
+                                                                                   HeartPart::bulk));
+  const SparseMatrix Ki = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, lw.conductivities,
+                                                                                    HeartPart::intra));
+  const long ref = electrode_index(lw, lw.reference);
+  const GroundedCholesky solver(K, int(lw.electrode_nodes[size_t(ref < 0 ? 0 : ref)]));
+  const Eigen::Index N = model.V.rows(), S = skin.size();
+  Eigen::MatrixXd phi(Eigen::Index(times.size()), S);
+  const Eigen::Index batch = 32;
+  Eigen::MatrixXd vm = Eigen::MatrixXd::Constant(N, batch, ap.rest);
+  for (Eigen::Index b0 = 0; b0 < Eigen::Index(times.size()); b0 += batch) {
+    const Eigen::Index nb = std::min(batch, Eigen::Index(times.size()) - b0);
+    for (Eigen::Index j = 0; j < nb; ++j)
+      for (Eigen::Index h = 0; h < H; ++h)
+        vm(lw.heart_nodes[size_t(h)], j) = ap.value(times[size_t(b0 + j)] - T[h], apd[h]);
+    const Eigen::MatrixXd x = solver.solve(-(Ki * vm.leftCols(nb)));
+    for (Eigen::Index j = 0; j < nb; ++j) {
+      double r = 0;
+      if (o.reference == "wct") r = (x(wct[0], j) + x(wct[1], j) + x(wct[2], j)) / 3;
+      for (Eigen::Index s = 0; s < S; ++s) phi(b0 + j, s) = x(skin[s], j) - r;
+      if (o.reference == "mean") phi.row(b0 + j).array() -= phi.row(b0 + j).mean();
+    }
+  }
+  const Eigen::Index I = Eigen::Index(out.instants.size());
+  out.maps = phi.topRows(I);
+  for (Eigen::Index i = 0; i < I; ++i) out.skin.point_data[out.instants[size_t(i)].name] = out.maps.row(i).transpose();
+  if (series) {
+    out.series = phi.bottomRows(series).cast<float>();
+    out.series_dt_ms = o.series_dt_ms;
+  }
+  return out;
+}
+
+void write_body_surface_potentials(const std::string& vtp_path, const std::string& series_path,
+                                   const BodySurfacePotentials& b, const LeadWeights& lw, const BspmOptions& o) {
+  using json = nlohmann::json;
+  json j;
+  j["units"] = {{"time", "ms"}, {"potential", "mV"}, {"coordinates", "mm"}};
+  j["mesh_hash"] = lw.mesh_hash;
+  j["reference"] = o.reference;
+  j["skin_nodes"] = b.skin.V.rows();
+  j["instants"] = json::array();
+  for (const auto& in : b.instants) {
+    json e = {{"name", in.name}, {"time_ms", in.time_ms}, {"kind", in.kind}};
+    if (!in.lead.empty()) e["lead"] = in.lead, e["lead_mv"] = in.lead_mv, e["window_ms"] = {in.from_ms, in.to_ms};
+    j["instants"].push_back(e);
+  }
+  if (b.series.size() && !series_path.empty()) {
+    SourceTimes st;
+    st.step = b.series_dt_ms;
+    st.count = b.series.rows();
+    write_igb(series_path, b.series, st);
+    j["series"] = {{"file", series_path}, {"dt_ms", b.series_dt_ms}, {"samples", b.series.rows()},
+                   {"format", "igb: x = skin nodes in the VTP's point order, t = samples from 0 ms, float, mV"}};
+  }
+  write_surface(vtp_path, b.skin);
+  const std::string ext = extension_of(vtp_path);
+  const std::string stem = ext.empty() ? vtp_path : vtp_path.substr(0, vtp_path.size() - ext.size() - 1);
+  write_atomically(stem + ".json", [&](std::ostream& os) { os << j.dump(1) << '\n'; });
+}
+
+} // namespace ecgtwin

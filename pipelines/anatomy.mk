@@ -24,7 +24,7 @@ $(A)/axes.json: $(H)/heart.vtu
 $(A)/stimuli.json: $(MODEL) $(STIMULI) $(H)/heart.vtu $(PIPELINES)/heart_stimuli.py
 	$(PYTHON) $(PIPELINES)/heart_stimuli.py $(MODEL) $(STIMULI) $(H)/heart.vtu -o $@
 $(A)/activation.vtu: $(H)/heart.vtu $(A)/stimuli.json
-	$(ECGTWIN) eikonal $< --stimuli $(A)/stimuli.json -o $@ -q
+	$(call activation,$@,$<,$(A)/stimuli.json)
 
 COHORT_HEART := $(H)/heart.vtu
 COHORT_AXES := $(A)/axes.json
@@ -64,7 +64,7 @@ $(A)/v/%/heart_in_model.vtu $(A)/v/%/heart_in_model.nod: $(A)/v/%/model.vtu
 $(A)/v/%/lf.json: $(A)/v/%/model.vtu $(REF)/electrodes.json
 	$(ECGTWIN) leadfield $< --electrodes $(REF)/electrodes.json -o $@ -q
 $(A)/v/%/activation_cv.vtu: $(A)/v/%/heart.vtu $(A)/stimuli.json
-	$(ECGTWIN) eikonal $< --stimuli $(A)/stimuli.json -o $@ -q
+	$(call activation,$@,$<,$(A)/stimuli.json)
 $(A)/ecg/%_act.csv: $(A)/v/%/lf.json $(A)/activation.vtu $(A)/v/%/heart_in_model.nod
 	@mkdir -p $(@D)
 	$(ECGTWIN) ecg --weights $< --activation $(A)/activation.vtu --map $(A)/v/$*/heart_in_model.nod -o $@ -q

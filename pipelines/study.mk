@@ -22,6 +22,18 @@ SHARED ?= ../shared
 # weights then come out bit-identical from both pipelines.
 OPENBLAS_NUM_THREADS ?= 1
 export OPENBLAS_NUM_THREADS
+# Extra eikonal flags. UNREACHED=fill: active nodes no stimulus reaches (the few-node
+# endocardial islands of the generated sample anatomies) take the time of the nearest
+# reached node (pipelines/fill_unreached.py); default: eikonal refuses them.
+EIKONAL_FLAGS ?=
+UNREACHED ?= refuse
+# $(call activation,TARGET,MESH,STIMULI): the rule's recipe lines.
+ifeq ($(UNREACHED),fill)
+activation = $(ECGTWIN) eikonal $2 --stimuli $3 $(EIKONAL_FLAGS) --allow-unreached -o $(1:.vtu=_eikonal.vtu) -q\
+  && $(PYTHON) $(PIPELINES)/fill_unreached.py $(1:.vtu=_eikonal.vtu) -o $1
+else
+activation = $(ECGTWIN) eikonal $2 --stimuli $3 $(EIKONAL_FLAGS) -o $1 -q
+endif
 # Reduced runs (tests): SUBSET=N keeps the first N variants of each experiment.
 SUBSET ?=
 pick = $(if $(SUBSET),$(wordlist 1,$(SUBSET),$1),$1)
@@ -44,7 +56,7 @@ $(REF)/electrodes.json: $(REF)/utc.vtp
 	$(ECGTWIN) electrodes $< -o $@ -q
 $(REF)/activation.vtu: $(MODEL) $(STIMULI)
 	@mkdir -p $(@D)
-	$(ECGTWIN) eikonal $(MODEL) --stimuli $(STIMULI) -o $@ -q
+	$(call activation,$@,$(MODEL),$(STIMULI))
 $(REF)/lf.json: $(MODEL) $(REF)/electrodes.json
 	$(ECGTWIN) leadfield $(MODEL) --electrodes $(REF)/electrodes.json -o $@ -q
 $(REF)/ecg.csv: $(REF)/lf.json $(REF)/activation.vtu

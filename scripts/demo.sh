@@ -5,6 +5,8 @@
 # variation (the 14 variants, both scaling modes, combined Sobol variants), the six tissue
 # removals and every electrode perturbation, then the figures and the HTML report, whose
 # path it prints last. Outputs go to demo-out/ (or $1). docs/pipeline.md says more.
+# UNREACHED=fill: the generated small anatomy has a few endocardial nodes (4-13) that no
+# stimulus reaches; they take the time of the nearest reached node (fill_unreached.py).
 # Environment: ECGTWIN_EXE (binary), ECGTWIN_SHARED (shared data, default ../shared),
 # DEMO_JOBS (make -j, default 2), DEMO_MAKEFLAGS (extra make variables, e.g. "SOBOL=4").
 set -euo pipefail
@@ -23,7 +25,7 @@ fi
 t_anatomy=$((SECONDS - start))
 # shellcheck disable=SC2086
 make -f "$root/pipelines/study.mk" -j "${DEMO_JOBS:-2}" MODEL="$out/small.vtu" OUT="$out/study" \
-     ECGTWIN="$e" SHARED="$shared" ${DEMO_MAKEFLAGS:-} >"$out/study.log" 2>&1 || {
+     ECGTWIN="$e" SHARED="$shared" UNREACHED=fill ${DEMO_MAKEFLAGS:-} >"$out/study.log" 2>&1 || {
   tail -n 30 "$out/study.log" >&2; echo "demo: the study failed, log in $out/study.log" >&2; exit 1; }
 t_total=$((SECONDS - start))
 grep '^study:' "$out/study.log" | grep -v 'study: report' >&2 || true

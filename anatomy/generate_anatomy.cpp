@@ -49,6 +49,63 @@ Eigen::Vector3d centroid(const TetMesh& m, Eigen::Index t) {
   return c;
 }
 
+/// Bey's red refinement: the 8 children of a tet, each of 1/8 of its volume.
+void bey_children(const std::array<Eigen::Vector3d, 4>& x, std::vector<std::array<Eigen::Vector3d, 4>>& out) {
+  auto mid = [&](int i, int j) { return Eigen::Vector3d(0.5 * (x[i] + x[j])); };
+  const Eigen::Vector3d m01 = mid(0, 1), m02 = mid(0, 2), m03 = mid(0, 3), m12 = mid(1, 2),
+                        m13 = mid(1, 3), m23 = mid(2, 3);
+  out.push_back({x[0], m01, m02, m03});
+  out.push_back({m01, x[1], m12, m13});
+  out.push_back({m02, m12, x[2], m23});
+  out.push_back({m03, m13, m23, x[3]});
+  out.push_back({m01, m02, m03, m13});
+  out.push_back({m01, m02, m12, m13});
+  out.push_back({m02, m03, m13, m23});
+  out.push_back({m02, m12, m13, m23});
+}
+
+/// Fraction of tet t inside bone: midpoint rule on the 64 equal-volume grandchildren of
+/// two levels of Bey's refinement.
+double bone_fraction(const TorsoDims& d, const TetMesh& m, Eigen::Index t) {
+  std::vector<std::array<Eigen::Vector3d, 4>> l1, l2;
+  std::array<Eigen::Vector3d, 4> x;
+  for (int k = 0; k < 4; ++k) x[static_cast<size_t>(k)] = m.V.row(m.T(t, k)).transpose();
+  bey_children(x, l1);
+  for (const auto& c : l1) bey_children(c, l2);
+  int in = 0;
+  for (const auto& c : l2) in += label_at(d, 0.25 * (c[0] + c[1] + c[2] + c[3])) == kBone;
+  return in / 64.0;
+}
+
+double tet_volume(const TetMesh& m, Eigen::Index t) {
+  const Eigen::Vector3d a = m.V.row(m.T(t, 0));
+  return std::abs((m.V.row(m.T(t, 1)).transpose() - a)
+                      .dot((m.V.row(m.T(t, 2)).transpose() - a).cross(m.V.row(m.T(t, 3)).transpose() - a))) / 6.0;
+}
+
+/// Bones thinner than the tets (tiny): volume-preserving rounding of the sampled bone
+/// fraction. Tets of torso/lungs/liver are taken in decreasing bone fraction (ties by
+/// index) while the tagged volume stays within half a tet of sum(fraction * volume).
+void tag_bone_by_fraction(const TorsoDims& d, TetMesh& m) {
+  std::vector<std::pair<double, Eigen::Index>> cand;
+  double target = 0;
+  for (Eigen::Index t = 0; t < m.T.rows(); ++t)
+    if (m.tag(t) == kTorso || m.tag(t) == kLungs || m.tag(t) == 8) {
+      const double f = bone_fraction(d, m, t);
+      if (f <= 0) continue;
+      cand.emplace_back(-f, t);
+      target += f * tet_volume(m, t);
+    }
+  std::sort(cand.begin(), cand.end());
+  double acc = 0;
+  for (const auto& [f, t] : cand) {
+    const double v = tet_volume(m, t);
+    if (acc + 0.5 * v > target) break;
+    m.tag(t) = kBone;
+    acc += v;
+  }
+}
+
 nlohmann::json xyz(const Eigen::Vector3d& x) { return {x.x(), x.y(), x.z()}; }
 
 nlohmann::json dims_json(const TorsoDims& d) {
@@ -69,10 +126,10 @@ nlohmann::json dims_json(const TorsoDims& d) {
 } // namespace
 
 AnatomyPreset preset_by_name(const std::string& name) {
-  if (name == "micro") return {"micro", 8, 70, 20, 6, 70, false};
-  if (name == "tiny") return {"tiny", 5, 60, 30, 3, 60, false};
-  if (name == "small") return {"small", 2.2, 12, 40, 1.5, 5, true};
-  if (name == "paper") return {"paper", 0.95, 2.7, 40, 0.5, 2.7, true};
+  if (name == "micro") return {"micro", 8, 70, 20, 6, 70, false, false};
+  if (name == "tiny") return {"tiny", 5.5, 60, 15, 3, 60, true, false, 1.0};
+  if (name == "small") return {"small", 2.2, 12, 40, 1.5, 5, true, true};
+  if (name == "paper") return {"paper", 0.95, 2.7, 40, 0.5, 2.7, true, true};
   throw UsageError("unknown preset '" + name + "' (use tiny, small or paper; micro for tests)");
 }
 
@@ -87,13 +144,15 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
   mo.hi = -mo.lo;
   mo.size = [&](const Eigen::Vector3d& x) {
     const double r = heart_distance(d, x);
-    const double s = pr.heart_size + (pr.torso_size - pr.heart_size) * std::clamp(r / pr.ramp, 0.0, 1.0);
-    return pr.conforming_fat && near_bone(d, x, 4.0) ? std::min(s, pr.bone_size) : s;
+    double s = pr.heart_size + (pr.torso_size - pr.heart_size) * std::clamp(r / pr.ramp, 0.0, 1.0);
+    if (pr.blood_growth > 0 && r < 0)
+      s = std::min(2 * pr.heart_size, pr.heart_size + pr.blood_growth * std::max(0.0, blood_depth(d, x) - pr.heart_size));
+    return pr.conforming_bone && near_bone(d, x, 4.0) ? std::min(s, pr.bone_size) : s;
   };
   mo.facet_distance = pr.facet_distance;
   mo.seed = static_cast<unsigned int>(o.seed);
   auto label = [&](const Eigen::Vector3d& x) {
-    const int t = label_at(d, x, pr.conforming_fat);
+    const int t = label_at(d, x, pr.conforming_bone);
     return (!pr.conforming_fat && (t == kFat || t == kSkin)) ? kTorso : (t == kSkin ? kFat : t);
   };
   say(o, "meshing the labelled domain with CGAL Mesh_3 (preset " + pr.name + ")");
@@ -111,8 +170,8 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
       if (m.tag(t) == kTorso || m.tag(t) == kLungs || m.tag(t) == 8) {
         const int l = label_at(d, centroid(m, t));
         if (l == kFat || l == kSkin) m.tag(t) = kFat;
-        else if (l == kBone) m.tag(t) = kBone;
       }
+  if (!pr.conforming_bone) tag_bone_by_fraction(d, m);
   const auto outer = boundary_tets(m);
   for (Eigen::Index t : outer) m.tag(t) = kSkin;
 
@@ -219,7 +278,8 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
       {"generator", "ecgtwin anatomy"},
       {"preset", {{"name", pr.name}, {"heart_size", pr.heart_size}, {"torso_size", pr.torso_size},
                   {"ramp", pr.ramp}, {"bone_size", pr.bone_size}, {"facet_distance", pr.facet_distance},
-                  {"conforming_fat", pr.conforming_fat}}},
+                  {"conforming_fat", pr.conforming_fat}, {"conforming_bone", pr.conforming_bone},
+                  {"blood_growth", pr.blood_growth}}},
       {"seed", o.seed},
       {"frame", {{"x", "subject's left (right -> left)"}, {"y", "anterior (posterior -> anterior)"},
                  {"z", "superior (inferior -> superior)"}, {"origin", "torso centre"},

@@ -21,7 +21,9 @@ struct AnatomyPreset {
   double ramp = 20;           ///< mm from the heart surface over which the size grows
   double facet_distance = 4;  ///< surface approximation bound, mm
   double bone_size = 50;      ///< upper bound within 4 mm of bone
-  bool conforming_fat = true; ///< fat layer and ribs meshed as subdomains (else tagged by centroid)
+  bool conforming_fat = true;  ///< fat layer meshed as a subdomain (else tagged by tet centroid)
+  bool conforming_bone = true; ///< bones meshed as subdomains (else tagged by tet centroid)
+  double blood_growth = 0;     ///< size growth per mm of depth beyond heart_size inside the blood pools (cap 2x)
 };
 
 /// "micro" (tests only), "tiny", "small", "paper"; throws UsageError otherwise.

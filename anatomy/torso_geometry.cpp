@@ -135,6 +135,20 @@ double heart_distance(const TorsoDims& d, const Eigen::Vector3d& x) {
   return d.heart_scale * std::max(std::min(lv, rv), -d.base - h.z());
 }
 
+double blood_depth(const TorsoDims& d, const Eigen::Vector3d& x) {
+  const HeartFrame f = heart_frame(d);
+  const Eigen::Vector3d u = (x - f.origin) / d.heart_scale;
+  const Eigen::Vector3d h(u.dot(f.p), u.dot(f.q), u.dot(f.l));
+  const Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  const double base = -d.base - h.z();
+  const double lv = std::max(ellipsoid_value(h, o, {d.lv_endo_r, d.lv_endo_r, d.lv_endo_l}), base);
+  const double lv_epi = ellipsoid_value(h, o, {d.lv_epi_r, d.lv_epi_r, d.lv_epi_l});
+  const double rv = std::max({ellipsoid_value(h, Eigen::Vector3d(d.rv_shift, 0, 0),
+                                              Eigen::Vector3d(d.rv_endo_p, d.rv_endo_q, d.rv_endo_l)),
+                              -lv_epi, base});
+  return -d.heart_scale * std::min(lv, rv);
+}
+
 int label_without_heart(const TorsoDims& d, const Eigen::Vector3d& x) { return non_heart_label(d, x); }
 
 std::map<int, double> analytic_volumes(const TorsoDims& d, double h) {

@@ -28,12 +28,12 @@ struct TorsoDims {
   double rib_half_radial = 5, rib_half_height = 8; ///< rib cross-section semi-axes
   double rib_z0 = 20, rib_dz = 30; int rib_count = 6; ///< rib levels z0 + k·dz
   // Heart, local frame (mm). LV: prolate half-ellipsoids cut by the base plane l = -base.
-  double lv_endo_r = 25, lv_endo_l = 65, lv_epi_r = 35, lv_epi_l = 75, base = 15;
-  double rv_shift = 18;             ///< RV ellipsoid centre along p
-  double rv_endo_p = 40, rv_endo_q = 45, rv_endo_l = 55, rv_wall = 3.5;
+  double lv_endo_r = 24, lv_endo_l = 80, lv_epi_r = 33, lv_epi_l = 89, base = 12;
+  double rv_shift = 17;             ///< RV ellipsoid centre along p
+  double rv_endo_p = 34, rv_endo_q = 42, rv_endo_l = 88, rv_wall = 4.0;
   double blend = 4.0;               ///< smooth-blend width of the heart's creases
   double heart_scale = 1.0;         ///< scales the heart about its base centre
-  Eigen::Vector3d heart_origin{15, 5, 112}; ///< LV base centre in the torso frame
+  Eigen::Vector3d heart_origin{8, -5, 122}; ///< LV base centre in the torso frame
   Eigen::Vector3d long_axis{0.70710678, 0.5, -0.5}; ///< base→apex (unit)
   Eigen::Vector3d rv_hint{-0.3, 1.0, 0.0}; ///< direction of the RV, orthogonalised
 };
@@ -52,6 +52,9 @@ int label_at(const TorsoDims& d, const Eigen::Vector3d& x, bool bone = true);
 /// Approximate signed distance (mm) to the heart's outer surface, negative inside; for
 /// the sizing field.
 double heart_distance(const TorsoDims& d, const Eigen::Vector3d& x);
+
+/// Approximate depth (mm) of x inside the LV or RV blood pool, <= 0 outside both; sizing.
+double blood_depth(const TorsoDims& d, const Eigen::Vector3d& x);
 
 /// True if x lies within `margin` mm of a bone (semi-axes dilated by margin); sizing.
 bool near_bone(const TorsoDims& d, const Eigen::Vector3d& x, double margin);

@@ -35,9 +35,5 @@ ecgtwin_add_cli_test(NAME cohort_cli_clearance_needs_heart EXIT 2 STDERR_REGEX "
 ecgtwin_add_cli_test(NAME cohort_cli_bad_halo_centre EXIT 2 STDERR_REGEX "--halo-centre: expected three finite numbers"
   ARGS cohort --axes ${data}/axes.json --heart ${data}/axes.json --halo-centre 0,nan,0 --halo-radius 50 -o p.json ABSENT p.json)
 ecgtwin_add_python_test(NAME axes_sample_anatomy SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/sample_anatomy_test.py")
-# DISABLED, and listed by ctest as such: the committed sample heart (meshes/tiny.vtu) is
-# about as wide (96 mm) as it is long (90 mm), so its PCA axis lies ~60° from the
-# generator's long axis and the issue-4 check (AB within 5°) fails. A longer heart
-# (LV 100 mm, RV cavity reaching the apex) gave 3.7° but pushed the tiny preset's
-# skin+fat volume 11% off (issue 3's 10% check); see the notes of issues 3 and 4.
-set_tests_properties(axes_sample_anatomy PROPERTIES DISABLED TRUE)
+# The generator's heart is long-axis dominant (base-apex 101 mm vs 87 mm wide, docs/anatomy.md),
+# so AB lies within 5 degrees of the generator's long axis (1.6 degrees on meshes/tiny).

@@ -1,0 +1,59 @@
+// ecgtwin remesh: builds the halo between the fixed sphere of a halo folder and a moved
+// heart, and writes the assembled model and a quality report (docs/remesh.md).
+#include "common.h"
+#include "geometry/atomic_file.h"
+#include "geometry/errors.h"
+#include "geometry/io/read_mesh.h"
+#include "remesh/remesh.h"
+
+#include <cstdio>
+#include <iostream>
+
+namespace ecgtwin::cli {
+
+namespace {
+struct Args {
+  std::string halo, heart, quality;
+  RemeshOptions options;
+  std::string algorithm = "delaunay";
+};
+} // namespace
+
+void verb_remesh(CLI::App& app) {
+  auto c = std::make_shared<Common>();
+  auto a = std::make_shared<Args>();
+  auto* sub = app.add_subcommand("remesh", "Mesh the halo between the fixed sphere and a moved heart; write the assembled model and its quality");
+  sub->add_option("--halo", a->halo, "halo.json written by `ecgtwin halo`")->required();
+  sub->add_option("--heart", a->heart, "Moved heart (ecgtwin transform of the halo folder's heart.vtu)")->required();
+  sub->add_option("--json", a->quality, "Write the quality report to this JSON file (without a file: print it on stdout)")->expected(0, 1);
+  sub->add_option("--iterations", a->options.iterations, "CGAL remeshing iterations; 0: Gmsh only (default 3)");
+  sub->add_option("--algorithm", a->algorithm, "Gmsh 3D algorithm: delaunay (default) or hxt")->check(CLI::IsMember({"delaunay", "hxt"}));
+  sub->add_option("--clearance", a->options.clearance, "Minimum heart-to-sphere distance, mm (default: halo.json's)");
+  sub->add_option("--gmsh-seconds", a->options.fill.seconds, "Time bound of the Gmsh run, s (default 60)");
+  sub->add_option("--cgal-seconds", a->options.cgal_seconds, "Time bound of the CGAL run, s (default 120)");
+  add_tags(sub, *c);
+  add_output(sub, *c, "Output assembled model (.vtu, .elem/.pts (+.lon), .vtk, .msh, .mesh)");
+  add_quiet(sub, *c);
+  add_threads(sub, *c);
+  auto* json_opt = sub->get_option("--json");
+  sub->callback([c, a, json_opt] {
+    const auto threads = apply_threads(*c);
+    a->options.fill.algorithm = a->algorithm == "hxt" ? 10 : 1;
+    if (a->options.iterations < 0) throw UsageError("--iterations must be >= 0");
+    const TagTable table = c->tags.empty() ? default_tag_table() : read_tag_table(c->tags);
+    const HaloDir halo = read_halo_dir(a->halo);
+    const TetMesh heart = read_mesh(a->heart);
+    RemeshReport r;
+    const TetMesh m = remesh_variant(halo, heart, table, a->options, r);
+    write_mesh(c->output, m);
+    const auto j = report_json(r);
+    if (!a->quality.empty()) write_atomically(a->quality, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
+    else if (json_opt->count()) std::cout << j.dump(2) << '\n';
+    char line[300];
+    std::snprintf(line, sizeof line, "halo %ld tets, min dihedral %.2f deg (gmsh %.2f), %s, %.2f s; clearance %.3f mm; wrote %s",
+                  r.halo_tets, r.final.min_dihedral, r.gmsh.min_dihedral, r.method.c_str(), r.seconds_total, r.clearance.distance, c->output.c_str());
+    log(*c, "remesh", line);
+  });
+}
+
+} // namespace ecgtwin::cli

@@ -1,0 +1,48 @@
+#pragma once
+/// The tetrahedralisation of a region bounded by given triangles, keeping every boundary
+/// triangle exactly (Gmsh 4.8 C++ API: discrete surfaces, a volume with holes), and the
+/// checks that a result conforms to its boundary. Units: mm.
+#include "geometry/mesh.h"
+
+#include <string>
+#include <vector>
+
+namespace ecgtwin {
+
+struct FillOptions {
+  int algorithm = 1;       ///< Gmsh Mesh.Algorithm3D: 1 Delaunay (default), 10 HXT, 4 Frontal
+  bool optimize = true;    ///< Gmsh's tet optimiser (Mesh.Optimize)
+  double seconds = 60;     ///< wall-clock bound of the Gmsh run (in a child process)
+};
+
+/// A region mesh: points = the input points (same ids, same coordinates) followed by new
+/// interior points; tets positively oriented.
+struct RegionMesh {
+  Points V;   ///< #V by 3, the first n rows are the input points, mm
+  Tets T;     ///< #T by 4
+};
+
+/// Tetrahedralises the region inside the closed surface `outside` (ids into P) and
+/// outside each closed surface of `holes` (all in the same id space). Gmsh runs single-
+/// threaded in a child process (run_bounded), General.Terminal = 0. The result is
+/// canonical: new points sorted by coordinates, tets sorted, so it does not depend on
+/// Gmsh's numbering. Throws AlgorithmError if Gmsh fails, times out, or the result does
+/// not conform to the boundary (check_region).
+RegionMesh fill_region(const Points& P, const Tris& outside, const std::vector<Tris>& holes,
+                       const FillOptions& options = {});
+
+/// Checks a region mesh against its boundary: every tet has positive volume, every face
+/// is shared by two tets or is one of `boundary` (exactly once, as an unordered triple),
+/// every boundary triangle is used, and points [0, n_fixed) equal `fixed` bit for bit.
+/// Returns "" if all hold, else a one-line description of the first failure.
+std::string check_region(const RegionMesh& m, const Tris& boundary, const Points& fixed);
+
+/// Canonical order: points [n_fixed, #V) sorted lexicographically by coordinates, each
+/// tet rotated (keeping orientation) to start with its smallest id, tets sorted.
+void canonicalize(RegionMesh& m, int n_fixed);
+
+/// Binary (de)serialisation of a RegionMesh, for the child-process boundary.
+std::string pack(const RegionMesh& m);
+RegionMesh unpack(const std::string& bytes);
+
+} // namespace ecgtwin

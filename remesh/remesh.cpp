@@ -1,0 +1,160 @@
+#include "remesh/remesh.h"
+
+#include "geometry/clearance.h"
+#include "geometry/errors.h"
+#include "remesh/sphere.h"
+
+#include <chrono>
+
+namespace ecgtwin {
+
+namespace {
+double since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// Concatenates two meshes' arrays; an array missing on one side is zero there.
+void merge_arrays(DataArrays& out, const DataArrays& a, long na, const DataArrays& b, long nb) {
+  for (const auto* side : {&a, &b})
+    for (const auto& [name, arr] : *side) {
+      if (out.count(name)) continue;
+      const auto ia = a.find(name), ib = b.find(name);
+      const long cols = arr.cols();
+      if ((ia != a.end() && ia->second.cols() != cols) || (ib != b.end() && ib->second.cols() != cols))
+        throw UsageError("remesh: data array \"" + name + "\" has different component counts in the outer part and the heart");
+      DataArray m = DataArray::Zero(na + nb, cols);
+      if (ia != a.end()) m.topRows(na) = ia->second;
+      if (ib != b.end()) m.bottomRows(nb) = ib->second;
+      out[name] = m;
+    }
+}
+
+Vectors merge_vectors(const Vectors& a, long na, const Vectors& b, long nb) {
+  if (a.rows() == 0 && b.rows() == 0) return {};
+  Vectors v = Vectors::Zero(na + nb, 3);
+  if (a.rows() == na) v.topRows(na) = a;
+  if (b.rows() == nb) v.bottomRows(nb) = b;
+  return v;
+}
+} // namespace
+
+TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable& table,
+                       const RemeshOptions& o, RemeshReport& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (heart.T.rows() != halo.heart.T.rows() || heart.V.rows() != halo.heart.V.rows() || heart.T != halo.heart.T)
+    throw UsageError("remesh: the moved heart does not have the connectivity of the halo's heart.vtu (" +
+                     std::to_string(heart.V.rows()) + " points, " + std::to_string(heart.T.rows()) + " tets vs " +
+                     std::to_string(halo.heart.V.rows()) + ", " + std::to_string(halo.heart.T.rows()) + ")");
+  const Tris hF = heart_surface(heart, table);
+  r.minimum_clearance = o.clearance >= 0 ? o.clearance : halo.clearance;
+  r.clearance = halo_clearance(heart.V, hF, halo.sphere);
+  require_clearance(r.clearance, r.minimum_clearance, "remesh");
+  // Boundary points: the sphere's (outer ids), then the heart surface's (heart ids).
+  const long ns = halo.sphere_points.size();
+  std::vector<int> heart_local(size_t(heart.V.rows()), -1);
+  std::vector<int> hpts;
+  for (long f = 0; f < hF.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (heart_local[size_t(hF(f, k))] < 0) heart_local[size_t(hF(f, k))] = 0, hpts.push_back(hF(f, k));
+  std::sort(hpts.begin(), hpts.end());
+  const long nh = long(hpts.size()), nb = ns + nh;
+  Points P(nb, 3);
+  std::vector<int> outer_local(size_t(halo.outer.V.rows()), -1);
+  for (long i = 0; i < ns; ++i) outer_local[size_t(halo.sphere_points(i))] = int(i), P.row(i) = halo.outer.V.row(halo.sphere_points(i));
+  for (long i = 0; i < nh; ++i) heart_local[size_t(hpts[size_t(i)])] = int(ns + i), P.row(ns + i) = heart.V.row(hpts[size_t(i)]);
+  Tris SF(halo.sphere_triangles.rows(), 3), HF(hF.rows(), 3);
+  for (long f = 0; f < SF.rows(); ++f)
+    for (int k = 0; k < 3; ++k) SF(f, k) = outer_local[size_t(halo.sphere_triangles(f, k))];
+  for (long f = 0; f < HF.rows(); ++f)
+    for (int k = 0; k < 3; ++k) HF(f, k) = heart_local[size_t(hF(f, k))];
+  Tris boundary(SF.rows() + HF.rows(), 3);
+  boundary << SF, HF;
+  // Gmsh, then CGAL; the better minimum dihedral angle wins.
+  auto t = std::chrono::steady_clock::now();
+  RegionMesh g = fill_region(P, SF, {HF}, o.fill);
+  r.seconds_gmsh = since(t);
+  r.gmsh_tets = g.T.rows();
+  r.gmsh = summarize_quality(tet_quality(g.V, g.T));
+  RegionMesh best = g;
+  r.method = "gmsh";
+  if (o.iterations > 0) {
+    t = std::chrono::steady_clock::now();
+    ImproveOptions io;
+    io.iterations = o.iterations, io.seconds = o.cgal_seconds;
+    io.h_heart = mean_edge_length(heart.V, hF);
+    io.h_sphere = halo.sphere_edge > 0 ? halo.sphere_edge : mean_edge_length(halo.outer.V, halo.sphere_triangles);
+    io.centre = halo.sphere.centre, io.radius = halo.sphere.radius;
+    Eigen::VectorXi to_halo(heart.V.rows());
+    for (long v = 0; v < heart.V.rows(); ++v) to_halo(v) = heart_local[size_t(v)];
+    try {
+      RegionMesh c = improve_halo(g, int(nb), boundary, heart.V, heart.T, hF, to_halo, io);
+      const QualitySummary q = summarize_quality(tet_quality(c.V, c.T));
+      if (q.min_dihedral >= r.gmsh.min_dihedral) best = std::move(c), r.method = "gmsh+cgal";
+      else r.method = "gmsh (the cgal pass lowered the minimum dihedral angle)";
+    } catch (const AlgorithmError& e) {
+      r.method = std::string("gmsh (cgal pass rejected: ") + e.what() + ")";
+    }
+    r.seconds_cgal = since(t);
+  }
+  // Assemble.
+  const long no = halo.outer.V.rows(), nho = heart.V.rows(), nto = halo.outer.T.rows(), nth = heart.T.rows();
+  TetMesh m;
+  m.V.resize(no + nho, 3);
+  m.V << halo.outer.V, heart.V;
+  m.T.resize(nto + nth, 4);
+  m.T << halo.outer.T, (heart.T.array() + int(no)).matrix();
+  m.tag.resize(nto + nth);
+  m.tag << halo.outer.tag, heart.tag;
+  m.fibre = merge_vectors(halo.outer.fibre, nto, heart.fibre, nth);
+  m.sheet = merge_vectors(halo.outer.sheet, nto, heart.sheet, nth);
+  merge_arrays(m.point_data, halo.outer.point_data, no, heart.point_data, nho);
+  merge_arrays(m.cell_data, halo.outer.cell_data, nto, heart.cell_data, nth);
+  std::vector<int> id(size_t(best.V.rows()));
+  for (long i = 0; i < ns; ++i) id[size_t(i)] = halo.sphere_points(i);
+  for (long i = 0; i < nh; ++i) id[size_t(ns + i)] = int(no) + hpts[size_t(i)];
+  for (long i = nb; i < best.V.rows(); ++i) id[size_t(i)] = int(no + nho + i - nb);
+  Tets HT(best.T.rows(), 4);
+  for (long e = 0; e < best.T.rows(); ++e)
+    for (int k = 0; k < 4; ++k) HT(e, k) = id[size_t(best.T(e, k))];
+  append_region(m, best.V.bottomRows(best.V.rows() - nb), HT, halo.halo_tag);
+  r.final = summarize_quality(tet_quality(best.V, best.T));
+  r.halo_tets = best.T.rows(), r.halo_points = best.V.rows() - nb;
+  r.outer_points = no, r.heart_points = nho, r.outer_tets = nto, r.heart_tets = nth;
+  r.seconds_total = since(t0);
+  return m;
+}
+
+nlohmann::ordered_json report_json(const RemeshReport& r) {
+  auto q = [](const QualitySummary& s) {
+    nlohmann::ordered_json j;
+    j["tets"] = s.tets;
+    j["min_dihedral_deg"] = s.min_dihedral;
+    j["max_dihedral_deg"] = s.max_dihedral;
+    j["min_volume_mm3"] = s.min_volume;
+    j["max_volume_mm3"] = s.max_volume;
+    j["total_volume_mm3"] = s.total_volume;
+    j["radius_edge_max"] = s.radius_edge_max;
+    nlohmann::ordered_json p;
+    for (size_t i = 0; i < s.percentiles.size() && i < s.radius_edge_percentiles.size(); ++i)
+      p["p" + std::to_string(int(s.percentiles[i]))] = s.radius_edge_percentiles[i];
+    j["radius_edge_percentiles"] = p;
+    j["min_dihedral_histogram"] = {{"bin_deg", s.min_dihedral_histogram.empty() ? 0.0 : 180.0 / double(s.min_dihedral_histogram.size())},
+                                   {"counts", s.min_dihedral_histogram}};
+    return j;
+  };
+  nlohmann::ordered_json j;
+  j["units"] = {{"length", "mm"}, {"volume", "mm^3"}, {"angle", "deg"}, {"time", "s"}};
+  j["method"] = r.method;
+  j["clearance"] = {{"distance", r.clearance.distance}, {"minimum", r.minimum_clearance},
+                    {"heart_point", {r.clearance.heart_point.x(), r.clearance.heart_point.y(), r.clearance.heart_point.z()}}};
+  j["halo"] = q(r.final);
+  j["gmsh"] = q(r.gmsh);
+  j["layout"] = {{"points", {{"outer", {0, r.outer_points}}, {"heart", {r.outer_points, r.outer_points + r.heart_points}},
+                             {"halo", {r.outer_points + r.heart_points, r.outer_points + r.heart_points + r.halo_points}}}},
+                 {"cells", {{"outer", {0, r.outer_tets}}, {"heart", {r.outer_tets, r.outer_tets + r.heart_tets}},
+                            {"halo", {r.outer_tets + r.heart_tets, r.outer_tets + r.heart_tets + r.halo_tets}}}}};
+  j["seconds"] = {{"gmsh", r.seconds_gmsh}, {"cgal", r.seconds_cgal}, {"total", r.seconds_total}};
+  return j;
+}
+
+} // namespace ecgtwin

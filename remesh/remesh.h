@@ -1,0 +1,42 @@
+#pragma once
+/// `ecgtwin remesh`: the halo between the fixed sphere of the outer part and a moved heart
+/// is built afresh (Gmsh, every boundary triangle kept), improved by CGAL with frozen
+/// boundaries, checked, and assembled with the outer part and the heart (docs/remesh.md).
+#include "geometry/mesh_quality.h"
+#include "geometry/tag_table.h"
+#include "remesh/halo.h"
+#include "remesh/improve.h"
+
+#include <nlohmann/json.hpp>
+
+namespace ecgtwin {
+
+struct RemeshOptions {
+  FillOptions fill;            ///< initial tetrahedralisation (Gmsh)
+  int iterations = 3;          ///< CGAL passes; 0: no CGAL pass
+  double cgal_seconds = 120;   ///< bound of the CGAL run
+  double clearance = -1;       ///< mm; < 0: the halo.json "clearance"
+};
+
+/// What happened, for quality.json.
+struct RemeshReport {
+  Clearance clearance;
+  double minimum_clearance = 0;
+  QualitySummary gmsh, final;          ///< halo tets after Gmsh, and in the output
+  long gmsh_tets = 0, halo_tets = 0, halo_points = 0;
+  std::string method;                  ///< "gmsh+cgal" or "gmsh" (and why)
+  double seconds_gmsh = 0, seconds_cgal = 0, seconds_total = 0;
+  long outer_points = 0, heart_points = 0, outer_tets = 0, heart_tets = 0;
+};
+
+/// The assembled model: points [outer | heart | new halo points], cells [outer | heart |
+/// halo (tag halo_tag)]; outer and heart keep their points bit for bit and their cell
+/// order, tags, fibres and data (halo cells and points get zeros).
+/// Throws UsageError if `heart` does not have the reference heart's connectivity,
+/// AlgorithmError if the clearance is too small (before any meshing) or meshing fails.
+TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable& table,
+                       const RemeshOptions& options, RemeshReport& report);
+
+nlohmann::ordered_json report_json(const RemeshReport& r);
+
+} // namespace ecgtwin

@@ -1,0 +1,55 @@
+"""The halo + remesh chain through the CLI on the committed sample (meshes/tiny.vtu):
+halo, axes, transform, remesh to VTU and openCARP; exact conformity checked on the meshio
+reading; byte-identical output at 1 and 2 threads; refusal on clearance (exit 1 naming the
+distance); malformed inputs (exit 2/3, one line on stderr, no output)."""
+import json, os, sys
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from remesh_check import run, check_variant, SRC
+
+model = os.path.join(SRC, "meshes", "tiny.vtu")
+if not os.path.exists(model):
+    sys.exit(77)
+HALO = ["--max-translation", "4", "--max-rotation", "4", "--max-scale", "1.02", "--margin", "1", "--clearance", "3"]
+run("halo", model, *HALO, "-o", "h", "-q")
+j = json.load(open("h/halo.json"))
+assert j["units"]["length"] == "mm" and len(j["centre"]) == 3 and j["radius"] > 0 and j["clearance"] == 3
+for f in ("outer.vtu", "heart.vtu", "outer.nod", "outer.eidx", "heart.nod", "heart.eidx", "sphere.nod"):
+    assert os.path.exists(os.path.join("h", f)), f
+run("axes", "h/heart.vtu", "-o", "axes.json", "-q")
+run("transform", "h/heart.vtu", "--axes", "axes.json", "--translate", "rl=2", "--rotate", "ab=3", "--scale", "1.01",
+    "--halo", "h/halo.json", "--clearance", "3", "-o", "hv.vtu", "-q")
+run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "v1.vtu", "--json", "q.json", "--threads", "1", "-q")
+run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "v2.vtu", "--threads", "2", "-q")
+assert open("v1.vtu", "rb").read() == open("v2.vtu", "rb").read(), "output differs between 1 and 2 threads"
+q = json.load(open("q.json"))
+assert q["units"]["length"] == "mm"
+n, dmin = check_variant("h/outer.vtu", "hv.vtu", "v1.vtu")
+assert n == q["halo"]["tets"] and abs(dmin - q["halo"]["min_dihedral_deg"]) < 1e-9, (n, dmin, q["halo"])
+print(f"halo {n} tets, min dihedral {dmin:.2f} deg, {q['method']}, {q['seconds']['total']:.2f} s")
+# openCARP output, readable by our own reader
+run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "v.elem", "-q")
+for ext in ("elem", "pts", "lon"):
+    assert os.path.exists("v." + ext), ext
+info = json.loads(run("info", "v.elem", "--json").stdout)
+assert "tets" in json.dumps(info)
+# refusal: a heart pushed to the sphere (transform without --halo does not check)
+run("transform", "h/heart.vtu", "--axes", "axes.json", "--translate", "rl=40", "-o", "far.vtu", "-q")
+p = run("remesh", "--halo", "h/halo.json", "--heart", "far.vtu", "-o", "far_v.vtu", expect=1)
+assert "clearance" in p.stderr and "mm" in p.stderr and p.stderr.count("\n") == 1, p.stderr
+assert not os.path.exists("far_v.vtu")
+# malformed inputs
+open("bad.json", "w").write("{not json")
+p = run("remesh", "--halo", "bad.json", "--heart", "hv.vtu", "-o", "b.vtu", expect=3)
+assert p.stderr.count("\n") == 1 and "bad.json" in p.stderr, p.stderr
+p = run("remesh", "--halo", "h/halo.json", "--heart", "missing.vtu", "-o", "b.vtu", expect=3)
+assert p.stderr.count("\n") == 1, p.stderr
+p = run("remesh", "--halo", "h/halo.json", "--heart", model, "-o", "b.vtu", expect=2)
+assert p.stderr.count("\n") == 1 and "connectivity" in p.stderr, p.stderr
+run("remesh", "--heart", "hv.vtu", "-o", "b.vtu", expect=2)
+json.dump({"units": {"length": "mm"}, "centre": [0, 0, 0], "radius": 50}, open("short.json", "w"))
+p = run("remesh", "--halo", "short.json", "--heart", "hv.vtu", "-o", "b.vtu", expect=3)
+assert p.stderr.count("\n") == 1 and "clearance" in p.stderr, p.stderr
+p = run("halo", model, "--radius", "1000", "-o", "h2", expect=1)
+assert "outer boundary" in p.stderr and p.stderr.count("\n") == 1, p.stderr
+assert not os.path.exists("b.vtu")
+print("ok")

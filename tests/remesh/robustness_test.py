@@ -1,0 +1,39 @@
+"""Robustness on the committed sample: 20 random combined transformations (translation,
+rotations about the three cardiac axes, scaling) within the halo's bounds, seeded; each
+variant must be valid and conforming (remesh_check) or refused with exit 1 naming the
+clearance. Prints the counts."""
+import json, os, sys
+import numpy as np
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from remesh_check import run, check_variant, SRC
+
+model = os.path.join(SRC, "meshes", "tiny.vtu")
+if not os.path.exists(model):
+    sys.exit(77)
+T, ROT, S = 4.0, 4.0, 1.02
+run("halo", model, "--max-translation", T, "--max-rotation", ROT, "--max-scale", S, "--margin", "1",
+    "--clearance", "3", "-o", "h", "-q")
+run("axes", "h/heart.vtu", "-o", "axes.json", "-q")
+rng = np.random.default_rng(5)
+ok = refused = 0
+worst = 180.0
+for i in range(20):
+    d = rng.normal(size=3)
+    d *= rng.uniform(0, T) / np.linalg.norm(d)
+    args = ["--translate", f"rl={d[0]:.4f}", "--translate", f"pa={d[1]:.4f}", "--translate", f"si={d[2]:.4f}"]
+    for ax in ("ab", "rl", "pa"):
+        args += ["--rotate", f"{ax}={rng.uniform(-ROT, ROT) / np.sqrt(3):.4f}"]
+    args += ["--scale", f"{np.exp(rng.uniform(-np.log(S), np.log(S))):.5f}"]
+    run("transform", "h/heart.vtu", "--axes", "axes.json", *args, "-o", f"hv{i}.vtu", "-q")
+    p = run("remesh", "--halo", "h/halo.json", "--heart", f"hv{i}.vtu", "-o", f"v{i}.vtu", "--json", f"q{i}.json", expect=None)
+    if p.returncode == 1:
+        assert "clearance" in p.stderr and p.stderr.count("\n") == 1, p.stderr
+        refused += 1
+        continue
+    assert p.returncode == 0, p.stderr
+    n, dmin = check_variant("h/outer.vtu", f"hv{i}.vtu", f"v{i}.vtu")
+    worst = min(worst, dmin)
+    ok += 1
+    os.remove(f"v{i}.vtu")
+print(json.dumps({"variants": 20, "valid": ok, "refused": refused, "worst_min_dihedral_deg": worst}))
+assert ok + refused == 20 and ok >= 10

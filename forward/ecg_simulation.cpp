@@ -16,24 +16,43 @@ namespace {
 
 /// φ (n × #E) with φ(k, e) = Σ_h W(e, h) V_m(h, k·dt): heart nodes in fixed groups and
 /// blocks (independent of the thread count, so the sums are deterministic); per block the
-/// AP of each node at every sample (vectorised over time), then one matrix product, so
-/// W is read once instead of once per sample.
+/// AP of each node at every sample, then one matrix product, so W is read once instead of
+/// once per sample. The two exponentials of the template (ap_template.h) follow geometric
+/// sequences in uniform time, e^(−τ_k/τ_up) and e^((τ_k − APD)/τ_rep), so each is one exp
+/// at the node's first active sample and one multiplication per sample after it
+/// (relative drift ≤ n·1e-16; e^(−τ/τ_up) < 1e-17 is set to 0, which leaves 1 − e exact).
 Eigen::MatrixXd blocked_potentials(const RowMatrix& W, const Eigen::VectorXd& T, const Eigen::VectorXd& apd,
                                    const ApTemplate& ap, long n, double dt) {
-  const Eigen::Index H = W.cols(), E = W.rows(), block = 64, groups = 64;
+  constexpr Eigen::Index block = 64, groups = 64;
+  const Eigen::Index H = W.cols(), E = W.rows();
   const Eigen::Index per_group = ((H + groups - 1) / groups + block - 1) / block * block;
-  const Eigen::ArrayXd t = Eigen::ArrayXd::LinSpaced(n, 0, double(n - 1)) * dt;
+  const double ru = std::exp(-dt / ap.tau_up), rx = std::exp(dt / ap.tau_rep), amp = ap.peak - ap.rest;
   std::vector<Eigen::MatrixXd> part(size_t(groups), Eigen::MatrixXd::Zero(n, E));
   tbb::parallel_for(Eigen::Index(0), groups, [&](Eigen::Index g) {
-    Eigen::MatrixXd vb(n, block);
+    RowMatrix vb(n, block);
+    double eu[block], x[block];
+    long k0[block];
     for (Eigen::Index h0 = g * per_group; h0 < std::min(H, (g + 1) * per_group); h0 += block) {
       const Eigen::Index c = std::min(block, H - h0);
-      for (Eigen::Index j = 0; j < c; ++j) {
-        const Eigen::ArrayXd tau = t - T[h0 + j];
-        const Eigen::ArrayXd tp = tau.max(0.0);
-        const Eigen::ArrayXd v = ap.rest + (ap.peak - ap.rest) * (1 - (-tp / ap.tau_up).exp()) /
-                                               (1 + ((tp - apd[h0 + j]) / ap.tau_rep).exp());
-        vb.col(j) = (tau >= 0).select(v, ap.rest).matrix();
+      for (Eigen::Index j = 0; j < block; ++j) {
+        if (j >= c) { k0[j] = n; eu[j] = x[j] = 0; continue; }
+        const double Tj = T[h0 + j];
+        long k = std::max(0L, long(std::ceil(Tj / dt)) - 1);
+        while (k < n && !(double(k) * dt - Tj >= 0)) ++k; // first sample with τ ≥ 0, as ApTemplate::value
+        k0[j] = k;
+        const double tau = double(k) * dt - Tj;
+        eu[j] = std::exp(-tau / ap.tau_up);
+        x[j] = std::exp((tau - apd[h0 + j]) / ap.tau_rep);
+      }
+      for (long k = 0; k < n; ++k) {
+        double* row = vb.row(k).data();
+        for (Eigen::Index j = 0; j < block; ++j) {
+          const bool on = k >= k0[j];
+          row[j] = on ? ap.rest + amp * (1 - eu[j]) / (1 + x[j]) : ap.rest;
+          const double e = eu[j] * ru;
+          eu[j] = on ? (e < 1e-17 ? 0.0 : e) : eu[j];
+          x[j] = on ? std::min(x[j] * rx, 1e300) : x[j];
+        }
       }
       part[size_t(g)].noalias() += vb.leftCols(c) * W.middleCols(h0, c).transpose();
     }

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <ctime>
 #include <iostream>
 
 using namespace ecgtwin::analysis;
@@ -36,13 +37,21 @@ int main(int argc, char** argv) {
       usable[k] = true;
     }
     using clock = std::chrono::steady_clock;
+    auto cpu = [] {
+      timespec t;
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+      return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+    };
     Ecg f;
     RPeaks r;
     const auto t0 = clock::now();
+    const double c0 = cpu();
     for (int k = 0; k < repeat; ++k) f = filter_ecg(raw, sos);
     const auto t1 = clock::now();
+    const double c1 = cpu();
     for (int k = 0; k < repeat; ++k) r = detect_r_peaks(f, usable, {});
     const auto t2 = clock::now();
+    const double c2 = cpu();
     const double filt = std::chrono::duration<double, std::milli>(t1 - t0).count() / repeat;
     const double det = std::chrono::duration<double, std::milli>(t2 - t1).count() / repeat;
     const int nused = lead.empty() ? 12 : 1;
@@ -52,6 +61,8 @@ int main(int argc, char** argv) {
     j["fs_hz"] = raw.fs_hz;
     j["samples"] = raw.samples();
     j["leads_used"] = nused;
+    j["filter_cpu_ms"] = (c1 - c0) / repeat;
+    j["detect_cpu_ms"] = (c2 - c1) / repeat;
     j["filter_ms"] = filt;
     j["detect_ms"] = det;
     j["filter_ms_per_lead"] = filt / 12;

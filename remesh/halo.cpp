@@ -52,9 +52,9 @@ HaloParts carve_halo(const TetMesh& model, const TagTable& table, const HaloOpti
     p.why = fmt("given (--radius %.3f mm); the study bound would need %.3f mm", R, p.needed_radius + p.clearance + o.margin);
   } else {
     R = p.needed_radius + p.clearance + o.margin;
-    p.why = fmt("scale %.3f x heart extent %.3f mm + translation %.3f mm + rotation chord 2 sin(%.3g deg/2) x %.3f",
-                s, p.heart_radius, o.max_translation, o.max_rotation) +
-            fmt(" x LV offset %.3f mm = %.3f mm, + clearance %.3f mm + margin %.3f mm", p.lv_offset, p.needed_radius, p.clearance, o.margin);
+    p.why = fmt("scale %.3f x heart extent %.3f mm + translation %.3f mm", s, p.heart_radius, o.max_translation) +
+            fmt(" + rotation chord 2 sin(%.3g deg / 2) x scale x LV offset %.3f mm = %.3f mm", o.max_rotation, p.lv_offset, p.needed_radius) +
+            fmt(", + clearance %.3f mm + margin %.3f mm", p.clearance, o.margin);
   }
   // The sphere's edge: the median edge of the non-heart cells around radius R.
   std::vector<double> edges;

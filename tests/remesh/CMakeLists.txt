@@ -1,6 +1,7 @@
 # Halo carving and halo remeshing (issue 5). The gtests run the whole chain on a synthetic
-# heart-in-box model; the python tests run the CLI on the committed sample (meshes/tiny.vtu)
-# and read the results with meshio.
+# heart-in-box model; the python tests run the CLI on a synthetic heart-in-torso model
+# (synthetic.py: the committed sample meshes/tiny.vtu has no room for a halo) and read the
+# results with meshio.
 ecgtwin_add_gtest(test_remesh SOURCES remesh_test.cpp LIBS ecgtwin::remesh)
-ecgtwin_add_python_test(NAME remesh_pipeline_tiny SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/pipeline_test.py")
-ecgtwin_add_python_test(NAME remesh_robustness_tiny SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/robustness_test.py")
+ecgtwin_add_python_test(NAME remesh_pipeline SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/pipeline_test.py")
+ecgtwin_add_python_test(NAME remesh_robustness SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/robustness_test.py")

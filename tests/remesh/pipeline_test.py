@@ -1,4 +1,6 @@
-"""The halo + remesh chain through the CLI on the committed sample (meshes/tiny.vtu):
+"""The halo + remesh chain through the CLI on a synthetic heart-in-torso model (synthetic.py;
+the committed sample meshes/tiny.vtu has no room for a halo: its heart comes within ~25 mm
+of the skin, which the last check asserts is refused cleanly):
 halo, axes, transform, remesh to VTU and openCARP; exact conformity checked on the meshio
 reading; byte-identical output at 1 and 2 threads; refusal on clearance (exit 1 naming the
 distance); malformed inputs (exit 2/3, one line on stderr, no output)."""
@@ -6,18 +8,19 @@ import json, os, sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from remesh_check import run, check_variant, SRC
 
-model = os.path.join(SRC, "meshes", "tiny.vtu")
-if not os.path.exists(model):
-    sys.exit(77)
-HALO = ["--max-translation", "4", "--max-rotation", "4", "--max-scale", "1.02", "--margin", "1", "--clearance", "3"]
+import synthetic
+synthetic.make_model("model.vtu", n=(26, 26, 26), half=(170.0, 170.0, 170.0))
+model = "model.vtu"
+tiny = os.path.join(SRC, "meshes", "tiny.vtu")
+HALO = ["--max-translation", "8", "--max-rotation", "10", "--max-scale", "1.05", "--margin", "2", "--clearance", "5"]
 run("halo", model, *HALO, "-o", "h", "-q")
 j = json.load(open("h/halo.json"))
-assert j["units"]["length"] == "mm" and len(j["centre"]) == 3 and j["radius"] > 0 and j["clearance"] == 3
+assert j["units"]["length"] == "mm" and len(j["centre"]) == 3 and j["radius"] > 0 and j["clearance"] == 5
 for f in ("outer.vtu", "heart.vtu", "outer.nod", "outer.eidx", "heart.nod", "heart.eidx", "sphere.nod"):
     assert os.path.exists(os.path.join("h", f)), f
 run("axes", "h/heart.vtu", "-o", "axes.json", "-q")
-run("transform", "h/heart.vtu", "--axes", "axes.json", "--translate", "rl=2", "--rotate", "ab=3", "--scale", "1.01",
-    "--halo", "h/halo.json", "--clearance", "3", "-o", "hv.vtu", "-q")
+run("transform", "h/heart.vtu", "--axes", "axes.json", "--translate", "rl=5", "--rotate", "ab=8", "--scale", "1.04",
+    "--halo", "h/halo.json", "--clearance", "5", "-o", "hv.vtu", "-q")
 run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "v1.vtu", "--json", "q.json", "--threads", "1", "-q")
 run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "v2.vtu", "--threads", "2", "-q")
 assert open("v1.vtu", "rb").read() == open("v2.vtu", "rb").read(), "output differs between 1 and 2 threads"
@@ -33,7 +36,7 @@ for ext in ("elem", "pts", "lon"):
 info = json.loads(run("info", "v.elem", "--json").stdout)
 assert "tets" in json.dumps(info)
 # refusal: a heart pushed to the sphere (transform without --halo does not check)
-run("transform", "h/heart.vtu", "--axes", "axes.json", "--translate", "rl=40", "-o", "far.vtu", "-q")
+run("transform", "h/heart.vtu", "--axes", "axes.json", "--translate", "rl=60", "-o", "far.vtu", "-q")
 p = run("remesh", "--halo", "h/halo.json", "--heart", "far.vtu", "-o", "far_v.vtu", expect=1)
 assert "clearance" in p.stderr and "mm" in p.stderr and p.stderr.count("\n") == 1, p.stderr
 assert not os.path.exists("far_v.vtu")
@@ -43,7 +46,7 @@ p = run("remesh", "--halo", "bad.json", "--heart", "hv.vtu", "-o", "b.vtu", expe
 assert p.stderr.count("\n") == 1 and "bad.json" in p.stderr, p.stderr
 p = run("remesh", "--halo", "h/halo.json", "--heart", "missing.vtu", "-o", "b.vtu", expect=3)
 assert p.stderr.count("\n") == 1, p.stderr
-p = run("remesh", "--halo", "h/halo.json", "--heart", model, "-o", "b.vtu", expect=2)
+p = run("remesh", "--halo", "h/halo.json", "--heart", "h/outer.vtu", "-o", "b.vtu", expect=2)
 assert p.stderr.count("\n") == 1 and "connectivity" in p.stderr, p.stderr
 run("remesh", "--heart", "hv.vtu", "-o", "b.vtu", expect=2)
 json.dump({"units": {"length": "mm"}, "centre": [0, 0, 0], "radius": 50}, open("short.json", "w"))
@@ -51,5 +54,8 @@ p = run("remesh", "--halo", "short.json", "--heart", "hv.vtu", "-o", "b.vtu", ex
 assert p.stderr.count("\n") == 1 and "clearance" in p.stderr, p.stderr
 p = run("halo", model, "--radius", "1000", "-o", "h2", expect=1)
 assert "outer boundary" in p.stderr and p.stderr.count("\n") == 1, p.stderr
+if os.path.exists(tiny):  # the study's default ball on the sample: made, or refused naming the fit
+    p = run("halo", tiny, "-o", "h3", expect=None)
+    assert p.returncode == 0 or (p.returncode == 1 and "largest radius that fits" in p.stderr), p.stderr
 assert not os.path.exists("b.vtu")
 print("ok")

@@ -53,9 +53,14 @@ def faces_of(T):
     return np.sort(F, axis=1), owner
 
 
+_cache = {}
+
+
 def check_variant(outer_path, heart_path, variant_path, min_dihedral=12.0):
     """Asserts every hard requirement; returns (halo tets, min dihedral)."""
-    o, h, v = meshio.read(outer_path), meshio.read(heart_path), meshio.read(variant_path)
+    if outer_path not in _cache:
+        _cache[outer_path] = meshio.read(outer_path)
+    o, h, v = _cache[outer_path], meshio.read(heart_path), meshio.read(variant_path)
     To, Th, Tv = tets(o), tets(h), tets(v)
     no, nh, to, th = len(o.points), len(h.points), len(To), len(Th)
     P = v.points

@@ -1,4 +1,5 @@
-"""Robustness on the committed sample: 20 random combined transformations (translation,
+"""Robustness on the synthetic heart-in-torso model (synthetic.py; the committed sample has
+no room for a halo, see pipeline_test.py): 20 random combined transformations (translation,
 rotations about the three cardiac axes, scaling) within the halo's bounds, seeded; each
 variant must be valid and conforming (remesh_check) or refused with exit 1 naming the
 clearance. Prints the counts."""
@@ -7,12 +8,12 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from remesh_check import run, check_variant, SRC
 
-model = os.path.join(SRC, "meshes", "tiny.vtu")
-if not os.path.exists(model):
-    sys.exit(77)
-T, ROT, S = 4.0, 4.0, 1.02
-run("halo", model, "--max-translation", T, "--max-rotation", ROT, "--max-scale", S, "--margin", "1",
-    "--clearance", "3", "-o", "h", "-q")
+import synthetic
+synthetic.make_model("model.vtu", n=(22, 22, 22), half=(170.0, 170.0, 170.0))
+model = "model.vtu"
+T, ROT, S = 10.0, 10.0, 1.1
+run("halo", model, "--max-translation", T, "--max-rotation", ROT, "--max-scale", S, "--margin", "0",
+    "--clearance", "5", "-o", "h", "-q")
 run("axes", "h/heart.vtu", "-o", "axes.json", "-q")
 rng = np.random.default_rng(5)
 ok = refused = 0
@@ -32,6 +33,7 @@ for i in range(20):
         continue
     assert p.returncode == 0, p.stderr
     n, dmin = check_variant("h/outer.vtu", f"hv{i}.vtu", f"v{i}.vtu")
+    os.remove(f"hv{i}.vtu")
     worst = min(worst, dmin)
     ok += 1
     os.remove(f"v{i}.vtu")

@@ -5,7 +5,12 @@
 # for every variant that scales, (b) the activation recomputed on the scaled heart with
 # the prescribed conduction velocities. Needs the `halo` and `remesh` verbs; without
 # them the experiment is skipped with a message.
-HAVE_REMESH := $(shell h=$$($(ECGTWIN) --help 2>/dev/null); grep -Eq '^ +halo ' <<<"$$h" && grep -Eq '^ +remesh ' <<<"$$h" && echo yes)
+# ANATOMY=skip leaves the experiment out (e.g. a model too small for the halo).
+ANATOMY ?= auto
+HAVE_REMESH := $(if $(filter skip,$(ANATOMY)),,$(shell h=$$($(ECGTWIN) --help 2>/dev/null); grep -Eq '^ +halo ' <<<"$$h" && grep -Eq '^ +remesh ' <<<"$$h" && echo yes))
+# Extra `halo` flags (e.g. --radius R, --max-translation MM when the model is too small
+# for the study's ±30 mm ball: variants beyond the clearance are then dropped by cohort).
+HALO_FLAGS ?=
 # Combined variants: SOBOL samples of all seven parameters (scrambled with SOBOL_SEED).
 SOBOL ?= 8
 SOBOL_SEED ?= 1
@@ -17,7 +22,7 @@ ifeq ($(HAVE_REMESH),yes)
 H := $(A)/halo
 $(H)/outer.vtu $(H)/heart.vtu $(H)/halo.json &: $(MODEL)
 	@mkdir -p $(@D)
-	$(ECGTWIN) halo $(MODEL) -o $(H) -q
+	$(ECGTWIN) halo $(MODEL) $(HALO_FLAGS) -o $(H) -q
 $(A)/axes.json: $(H)/heart.vtu
 	$(ECGTWIN) axes $< -o $@ -q
 # The model's stimulus nodes renumbered on the heart submesh (matched by position).
@@ -76,7 +81,7 @@ $(A)/metrics.csv: $(A)/ecg/ref_act.csv $(A_ECGS)
 anatomy: $(A_HEARTS) $(A_MODELS) $(A_MAPS) $(A_LFS) $(A_ACTS) $(A)/metrics.csv
 A_REPORT_INPUTS := $(A)/metrics.csv $(A)/ecg/ref_act.csv $(A_ECGS)
 else
-$(info study: `$(ECGTWIN) halo`/`remesh` not available: the anatomical-variation experiment is skipped)
+$(info study: anatomical variation skipped ($(if $(filter skip,$(ANATOMY)),ANATOMY=skip,`$(ECGTWIN) halo`/`remesh` not available)))
 anatomy:
 A_REPORT_INPUTS :=
 endif

@@ -143,3 +143,19 @@ def bspm(rows, cols, maps, titles, base):
         fig.colorbar(im, ax=ax, label="mV")
     fig.tight_layout()
     return save(fig, base)
+
+
+def bspm_scatter(phi, z, maps, titles, base):
+    """Body-surface potentials at skin nodes drawn at their torso coordinates (phi, z)."""
+    fig, axs = plt.subplots(1, len(maps), figsize=(6 * len(maps), 4.5))
+    axs = np.atleast_1d(axs)
+    for ax, M, title in zip(axs, maps, titles):
+        v = float(np.nanmax(np.abs(M))) or 1.0
+        sc = ax.scatter(phi, z, c=M, cmap="RdBu_r", vmin=-v, vmax=v, s=6)
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("phi (0 anterior, +0.5 left)")
+        ax.set_ylabel("z")
+        ax.set_xlim(-1, 1)
+        fig.colorbar(sc, ax=ax, label="mV")
+    fig.tight_layout()
+    return save(fig, base)

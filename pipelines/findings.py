@@ -34,7 +34,8 @@ def tissue_row(cmetrics, cond_ecg, ref_ecg):
     low = min(mean, key=mean.get)
     ours = (f"largest: {top} (mean rmse {mean[top]:.3f}, QRS 0–150 ms {qrs[top]:.3f}); "
             f"smallest: {low} ({mean[low]:.3f}, QRS {qrs[low]:.3f})")
-    agree = "agrees" if top == STUDY["tissue"][1] else f"differs (ours: {top})"
+    agree = ("agrees on the largest" if top == STUDY["tissue"][1] else f"differs on the largest (ours: {top})")
+    agree += "; agrees that liver is negligible" if low == "liver" else f"; smallest is {low}, not liver"
     return ("Tissue removal with the largest rmse", STUDY["tissue"][0], ours, agree)
 
 

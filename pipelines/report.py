@@ -96,7 +96,8 @@ def residual(page, study):
                      fmt(vm["p5_p95_width_mean_uv"]), fmt(vm["envelope_width_max_uv"])])
     page.table(["record", "fs (Hz)", "beats", "RMS deviation (µV)", "mean CC",
                 "p5–p95 width (µV)", "max envelope width (µV)"], rows)
-    for b in beats[:3]:
+    prefer = [b for b in beats if os.path.basename(os.path.dirname(b)) in ("ludb-ecg", "s0010_re")]
+    for b in (prefer + [b for b in beats if b not in prefer])[:3]:
         d = os.path.dirname(b)
         env = {}
         e = np.genfromtxt(os.path.join(d, "envelope.csv"), delimiter=",", names=True, dtype=None,
@@ -181,10 +182,12 @@ def anatomy(page, study):
 
 def bspm(page, study, t, ref):
     R = os.path.join(study, "reference")
-    lf = os.path.join(R, "lf_grid.json")
     page.h(2, "Body-surface potential maps")
+    if os.path.exists(os.path.join(R, "bspm.vtp")):
+        return bspm_verb(page, R)
+    lf = os.path.join(R, "lf_grid.json")
     if not os.path.exists(lf):
-        page.p("Not computed (no grid lead weights).")
+        page.p("Not computed (neither `ecgtwin bspm` output nor grid lead weights).")
         return
     j = lambda name: LEADS.index(name)  # noqa: E731
     qrs = (t >= 0) & (t <= 150)
@@ -206,6 +209,24 @@ def bspm(page, study, t, ref):
     page.p(f"phi = W V_m on a {grid['rows']}×{grid['columns']} skin grid from the lead weights of the grid "
            f"(`ecgtwin leadfield`) and V_m of the AP template at the two instants; the same computation on "
            f"the nine electrodes reproduces the `ecg` verb's leads to {err:.2e} mV.")
+
+
+def bspm_verb(page, R):
+    """Maps of `ecgtwin bspm` (every skin node, Wilson reference) drawn on the unrolled torso
+    through the UTC of the same model nodes."""
+    info = read_json(os.path.join(R, "bspm.json"))
+    names = [i["name"] for i in info["instants"]]
+    arrays = [n if n.startswith("phi_") else "phi_" + n for n in names]
+    b = read_vtp_point_data(os.path.join(R, "bspm.vtp"), ["parent_id"] + arrays)
+    u = read_vtp_point_data(os.path.join(R, "utc.vtp"), ("parent_id", "phi", "z"))
+    pos = {int(p): k for k, p in enumerate(u["parent_id"])}
+    rows = [(pos[int(p)], k) for k, p in enumerate(b["parent_id"]) if int(p) in pos]
+    ui, bi = np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
+    titles = [f"{i.get('lead', '')} {i.get('kind', '')} (t = {i['time_ms']:.0f} ms)" for i in info["instants"]]
+    page.fig(figures.bspm_scatter(u["phi"][ui], u["z"][ui], [b[a][bi] for a in arrays], titles, page.base("bspm")),
+             "Body-surface potentials (`ecgtwin bspm`, Wilson reference) on the unrolled torso: "
+             "R peak of II and S peak of V4")
+    page.p(f"{len(bi)} skin nodes with torso coordinates; reference {info.get('reference', '?')}.")
 
 
 def main():

@@ -61,13 +61,23 @@ $(REF)/lf.json: $(MODEL) $(REF)/electrodes.json
 	$(ECGTWIN) leadfield $(MODEL) --electrodes $(REF)/electrodes.json -o $@ -q
 $(REF)/ecg.csv: $(REF)/lf.json $(REF)/activation.vtu
 	$(ECGTWIN) ecg --weights $< --activation $(REF)/activation.vtu -o $@ -q
-# Body-surface grid (rows x 2 rows skin points) and its lead weights, for the BSPM figure.
+# Body-surface potential maps at the R peak of II and the S peak of V4: `ecgtwin bspm`
+# (direct forward solves on every skin node) when the binary has it, otherwise the lead
+# weights of a body-surface grid (rows x 2 rows skin points) and phi = W V_m in report.py.
+HAVE_BSPM := $(shell $(ECGTWIN) --help 2>/dev/null | grep -Eq '^ +bspm ' && echo yes)
 BSPM_ROWS ?= 12
+ifeq ($(HAVE_BSPM),yes)
+BSPM := $(REF)/bspm.vtp
+$(REF)/bspm.vtp: $(MODEL) $(REF)/lf.json $(REF)/activation.vtu
+	$(ECGTWIN) bspm $(MODEL) --weights $(REF)/lf.json --activation $(REF)/activation.vtu --at II:max --at V4:min -o $@ -q
+else
+BSPM := $(REF)/lf_grid.json
 $(REF)/grid.json: $(REF)/utc.vtp
 	$(ECGTWIN) electrodes $< -o $(REF)/grid_standard.json --grid $(BSPM_ROWS) --grid-output $@ -q
 $(REF)/lf_grid.json: $(MODEL) $(REF)/grid.json
 	$(ECGTWIN) leadfield $(MODEL) --electrodes $(REF)/grid.json -o $@ -q
-reference: $(REF)/ecg.csv $(REF)/lf_grid.json
+endif
+reference: $(REF)/ecg.csv $(BSPM)
 
 # ---- residual variability of the shared recordings (beats) ----
 RECORDS ?= $(sort $(wildcard $(SHARED)/data/ecg/*/*.hea))
@@ -132,7 +142,7 @@ electrodes: $(E_SETS) $(E_LFS) $(E)/metrics.csv
 include $(PIPELINES)/anatomy.mk
 
 # ---- figures and the HTML page ----
-REPORT_INPUTS := $(REF)/ecg.csv $(REF)/lf_grid.json $(C)/metrics.csv $(E)/metrics.csv $(E)/all/manifest.json \
+REPORT_INPUTS := $(REF)/ecg.csv $(BSPM) $(C)/metrics.csv $(E)/metrics.csv $(E)/all/manifest.json \
   $(R_FILES) $(A_REPORT_INPUTS) $(PIPELINES)/report.py $(PIPELINES)/findings.py $(PIPELINES)/figures.py $(PIPELINES)/studyio.py
 $(REPORT): $(REPORT_INPUTS)
 	@mkdir -p $(@D)

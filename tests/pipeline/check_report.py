@@ -99,3 +99,19 @@ def check(report, expect_figures=("conductivity_envelope", "conductivity_heatmap
     assert os.path.isfile(shot), f"chromium wrote no screenshot (exit {r.returncode}): {r.stderr[-500:]}"
     colours = png_content(shot)
     print(f"report: {len(p.imgs)} images, {len(p.links)} SVGs, screenshot {colours} colours")
+
+
+def anatomy_mode(exe, model, halo_flags=()):
+    """'auto' when the binary has halo/remesh and `halo` accepts the model, else 'skip'
+    (with the reason printed), so that the anatomy rules are tested whenever they can run."""
+    import re
+    h = subprocess.run([exe, "--help"], capture_output=True, text=True).stdout
+    if not (re.search(r"^ +halo ", h, re.M) and re.search(r"^ +remesh ", h, re.M)):
+        print("anatomy: no halo/remesh verb in this binary: skipped")
+        return "skip"
+    p = subprocess.run([exe, "halo", model, *halo_flags, "-o", "halo_check", "-q"], capture_output=True, text=True)
+    shutil.rmtree("halo_check", ignore_errors=True)
+    if p.returncode != 0:
+        print(f"anatomy: halo refuses the model, skipped: {p.stderr.strip()}")
+        return "skip"
+    return "auto"

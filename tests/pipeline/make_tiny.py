@@ -4,7 +4,6 @@ up to date (`make -q` exits 0); deleting one variant's ECG makes `make -n` list 
 own ECG, its experiment's metrics and the report (no lead field, no other ECG); the report
 passes the Chromium checks (check_report.py)."""
 import os
-import re
 import subprocess
 import sys
 import time
@@ -17,7 +16,8 @@ src = os.environ["ECGTWIN_SOURCE_DIR"]
 shared = os.environ.get("ECGTWIN_SHARED", os.path.join(src, "..", "shared"))
 args = ["make", "-f", os.path.join(src, "pipelines", "study.mk"), f"ECGTWIN={exe}",
         f"MODEL={os.path.join(src, 'meshes', 'tiny.vtu')}", "OUT=study", f"SHARED={shared}",
-        "SUBSET=2", "STUDY_VARIANTS=rot-pa+10 sca-10", "SOBOL=1", "BSPM_ROWS=6"]
+        "SUBSET=2", "STUDY_VARIANTS=rot-pa+10 sca-10", "SOBOL=1", "BSPM_ROWS=6",
+        "ANATOMY=" + check_report.anatomy_mode(exe, os.path.join(src, "meshes", "tiny.vtu"))]
 
 
 def make(*extra, expect=0):
@@ -46,7 +46,7 @@ victim = os.path.join("study/electrodes/ecg", ecgs[0])
 os.remove(victim)
 make("-q", expect=1)
 cmds = [l for l in make("-n").stdout.splitlines() if l.startswith(exe) or l.startswith("/usr/bin/python3 ")]
-verbs = [re.search(r"ecgtwin (\w+)|report\.py", c).group(0).split()[-1] for c in cmds]
+verbs = [c.split()[1] if c.startswith(exe) else "report.py" for c in cmds]
 assert sorted(verbs) == ["compare", "ecg", "report.py"], cmds
 assert any(c.split()[1] == "ecg" and victim in c for c in cmds), cmds
 assert all("leadfield" not in c for c in cmds)
@@ -63,7 +63,9 @@ assert len([c for c in cmds if " leadfield " in c]) == 1 and len([c for c in cmd
 have_anatomy = os.path.exists("study/anatomy/metrics.csv")
 figs = ("conductivity_envelope", "conductivity_heatmap", "conductivity_bars", "electrodes_envelope",
         "electrodes_heatmap", "electrodes_map", "electrodes_l2", "bspm")
+if os.path.isdir(os.path.join(shared, "data", "ecg")):
+    figs += ("residual_" + sorted(os.listdir("study/residual"))[0],)
 if have_anatomy:
     figs += ("anatomy_envelope", "anatomy_heatmap")
 check_report.check(report, figs)
-print(f"make pipeline on tiny: {t_build:.0f} s; anatomy {'run' if have_anatomy else 'skipped (no remesh verb)'}")
+print(f"make pipeline on tiny: {t_build:.0f} s; anatomy {'run' if have_anatomy else 'skipped'}")

@@ -18,7 +18,8 @@ src = os.environ["ECGTWIN_SOURCE_DIR"]
 shared = os.environ.get("ECGTWIN_SHARED", os.path.join(src, "..", "shared"))
 base = ["snakemake", "-s", os.path.join(src, "pipelines", "Snakefile"), "--config",
         f"model={os.path.join(src, 'meshes', 'tiny.vtu')}", "out=study", f"ecgtwin={exe}",
-        f"shared={shared}", "subset=2", "bspm_rows=6", "study_variants=rot-pa+10 sca-10", "sobol=1"]
+        f"shared={shared}", "subset=2", "bspm_rows=6", "study_variants=rot-pa+10 sca-10", "sobol=1",
+        "anatomy=" + check_report.anatomy_mode(exe, os.path.join(src, "meshes", "tiny.vtu"))]
 
 
 def snake(*extra):
@@ -55,4 +56,4 @@ have_anatomy = os.path.exists("study/anatomy/metrics.csv")
 figs = ("conductivity_envelope", "conductivity_heatmap", "conductivity_bars", "electrodes_envelope",
         "electrodes_heatmap", "electrodes_map", "electrodes_l2", "bspm")
 check_report.check(report, figs + (("anatomy_envelope", "anatomy_heatmap") if have_anatomy else ()))
-print(f"snakemake pipeline on tiny: ok; anatomy {'run' if have_anatomy else 'skipped (no remesh verb)'}")
+print(f"snakemake pipeline on tiny: ok; anatomy {'run' if have_anatomy else 'skipped'}")

@@ -22,6 +22,25 @@ double pearson(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return d > 0 ? (x * y).sum() / d : 0.0;
 }
 
+// The isoelectric level of one beat (window block m, R at row `r`): per lead, the mean of
+// the `width` samples, starting in [r - from, r - to - width + 1], of least summed range
+// over the usable leads. Returns the start row (or -1 when the search range is empty).
+long isoelectric(const Eigen::MatrixXd& m, long r, long from, long to, long width,
+                 const std::vector<bool>& usable, Eigen::RowVectorXd& level) {
+  level = Eigen::RowVectorXd::Zero(m.cols());
+  const long lo = std::max(0L, r - from), hi = r - to - width + 1;
+  long best = -1;
+  double best_range = 0;
+  for (long s = lo; s <= hi; ++s) {
+    double range = 0;
+    for (long j = 0; j < m.cols(); ++j)
+      if (usable[j]) range += m.col(j).segment(s, width).maxCoeff() - m.col(j).segment(s, width).minCoeff();
+    if (best < 0 || range < best_range) { best = s; best_range = range; }
+  }
+  if (best >= 0) level = m.middleRows(best, width).colwise().mean();
+  return best;
+}
+
 } // namespace
 
 BeatAnalysis analyse_beats(const Ecg& raw_in, const BeatOptions& o) {
@@ -62,6 +81,20 @@ BeatAnalysis analyse_beats(const Ecg& raw_in, const BeatOptions& o) {
     throw AlgorithmError(who + ": " + std::to_string(r.peaks.beats.size()) +
                          " beat(s) detected but no beat window fits the record");
   const long nb = static_cast<long>(r.matrix.size());
+  r.baseline_mv = Eigen::MatrixXd::Zero(nb, nl);
+  if (o.baseline) {
+    auto samples = [&](double ms) { return std::lround(ms * fs / 1000.0); };
+    const long width = std::max(1L, samples(o.iso_width_ms));
+    for (long b = 0; b < nb; ++b) {
+      Eigen::RowVectorXd level;
+      const long s = isoelectric(r.matrix[b], r.before, samples(o.iso_from_ms), samples(o.iso_to_ms), width, r.usable, level);
+      if (s < 0) throw UsageError("baseline window [R - " + std::to_string(o.iso_from_ms) + ", R - " +
+                                  std::to_string(o.iso_to_ms) + "] ms does not fit the beat window (lengthen --before or use --no-baseline)");
+      r.matrix[b].rowwise() -= level;
+      r.baseline_mv.row(b) = level;
+      r.iso_start_ms.push_back((s - r.before) * 1000.0 / fs);
+    }
+  }
   for (Ecg* e : {&r.mean, &r.median}) {
     e->fs_hz = fs;
     e->t0_ms = -r.before * 1000.0 / fs;

@@ -20,6 +20,12 @@ struct BeatOptions {
   double before_ms = 300.0; ///< window start before the R
   double after_ms = 600.0;  ///< window end after the R (beats whose window leaves the record are not used)
   std::string reference_lead; ///< lead whose R times the beats ("": the most prominent R)
+  /// Per-beat baseline correction: in every beat, the isoelectric level of each lead (its
+  /// mean over the flattest `iso_width_ms` of the PR segment, searched in
+  /// [R - iso_from_ms, R - iso_to_ms]; flattest = least summed range over the usable leads)
+  /// is subtracted from the whole beat window of the beat matrix.
+  bool baseline = true;
+  double iso_from_ms = 120.0, iso_to_ms = 30.0, iso_width_ms = 20.0;
 };
 
 /// Per-lead variability of the beats against their mean beat.
@@ -39,8 +45,13 @@ struct BeatAnalysis {
   RPeaks peaks;                     ///< every detected beat
   std::vector<long> used_beats;     ///< indices into peaks.beats whose window fits the record
   long before = 0, after = 0;       ///< window in samples: [R - before, R + after]
-  /// Beat matrix: one #window-samples by #leads block per used beat (mV).
+  /// Beat matrix: one #window-samples by #leads block per used beat (mV), baseline
+  /// corrected when BeatOptions::baseline.
   std::vector<Eigen::MatrixXd> matrix;
+  /// Per used beat: the isoelectric level subtracted from each lead (mV, #used by #leads;
+  /// zeros without correction) and the start of its window relative to the R (ms).
+  Eigen::MatrixXd baseline_mv;
+  std::vector<double> iso_start_ms;
   Ecg mean, median;                 ///< time_ms relative to the R (t0_ms = -before_ms)
   /// Envelope: 7 matrices #window by #leads: min, p5, p25, p75, p95, max (and the median is `median`).
   Eigen::MatrixXd env_min, env_p5, env_p25, env_p75, env_p95, env_max;

@@ -25,6 +25,20 @@ nlohmann::json beats_summary(const BeatAnalysis& a) {
   j["notes"] = a.notes;
   j["warnings"] = a.warnings;
   j["window_ms"] = {-a.before * ms, a.after * ms};
+  if (!a.iso_start_ms.empty()) {
+    json level = json::object();
+    for (size_t l = 0; l < e.leads.size(); ++l) {
+      json v = json::array();
+      for (long b = 0; b < a.baseline_mv.rows(); ++b) v.push_back(round_to(a.baseline_mv(b, static_cast<long>(l)), 1e-6));
+      level[e.leads[l]] = v;
+    }
+    json starts = json::array();
+    for (double t : a.iso_start_ms) starts.push_back(round_to(t, 1e-6));
+    j["baseline"] = {{"method", "per beat: mean of the flattest PR-segment window, subtracted"},
+                     {"iso_start_ms", starts}, {"level_mv", level}};
+  } else {
+    j["baseline"] = nullptr;
+  }
   j["reference_lead"] = e.leads[a.peaks.reference_lead];
   json beats = json::array();
   std::vector<bool> used(a.peaks.beats.size(), false);

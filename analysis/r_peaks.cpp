@@ -10,30 +10,32 @@
 namespace ecgtwin::analysis {
 namespace {
 
-double percentile(Eigen::VectorXd v, double q) {
-  const long k = std::clamp(static_cast<long>(q * (v.size() - 1)), 0L, static_cast<long>(v.size() - 1));
-  std::nth_element(v.data(), v.data() + k, v.data() + v.size());
-  return v(k);
+// The q-quantile (lower, by nth_element) of p[0..n), using `scratch` as work space.
+double percentile(const double* p, long n, double q, std::vector<double>& scratch) {
+  scratch.assign(p, p + n);
+  const long k = std::clamp(static_cast<long>(q * (n - 1)), 0L, n - 1);
+  std::nth_element(scratch.begin(), scratch.begin() + k, scratch.end());
+  return scratch[static_cast<size_t>(k)];
 }
 
-// Centred moving average of odd width w (shorter at the ends).
-Eigen::VectorXd moving_average(const Eigen::VectorXd& x, long w) {
-  const long n = x.size(), h = w / 2;
-  Eigen::VectorXd c(n + 1), y(n);
-  c(0) = 0;
-  for (long i = 0; i < n; ++i) c(i + 1) = c(i) + x(i);
+// Centred moving average of odd width w (shorter at the ends) of x[0..n) into y[0..n);
+// c is work space.
+void moving_average(const double* x, long n, long w, double* y, std::vector<double>& c) {
+  const long h = w / 2;
+  c.resize(static_cast<size_t>(n + 1));
+  c[0] = 0;
+  for (long i = 0; i < n; ++i) c[i + 1] = c[i] + x[i];
   for (long i = 0; i < n; ++i) {
     const long a = std::max(0L, i - h), b = std::min(n, i + h + 1);
-    y(i) = (c(b) - c(a)) / static_cast<double>(w);
+    y[i] = (c[b] - c[a]) / static_cast<double>(w);
   }
-  return y;
 }
 
 struct Fused {
   Eigen::VectorXd energy, slope; // integrated and squared-slope signals, lead-normalised
 };
 
-Fused fuse(const Ecg& ecg, const std::vector<bool>& usable, const RPeakOptions& o) {
+Fused fuse(const Ecg& ecg, const std::vector<bool>& usable, const RPeakOptions& o, std::vector<double>& scratch) {
   const long n = ecg.samples();
   const double fs = ecg.fs_hz;
   const Sos bp = butter_bandpass(o.band_order, o.band_low_hz, std::min(o.band_high_hz, 0.45 * fs), fs);
@@ -41,36 +43,46 @@ Fused fuse(const Ecg& ecg, const std::vector<bool>& usable, const RPeakOptions& 
   Fused f{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
   std::vector<long> cols;
   for (long j = 0; j < ecg.mv.cols(); ++j) if (usable[j]) cols.push_back(j);
-  Eigen::MatrixXd u(n, static_cast<long>(cols.size()));
-  for (size_t k = 0; k < cols.size(); ++k) u.col(static_cast<long>(k)) = ecg.mv.col(cols[k]);
-  const Eigen::MatrixXd yb = sosfiltfilt_columns(bp, u);
+  Eigen::MatrixXd yb;
+  if (cols.size() == 1) {
+    yb = sosfiltfilt(bp, ecg.mv.col(cols[0]));
+  } else {
+    Eigen::MatrixXd u(n, static_cast<long>(cols.size()));
+    for (size_t k = 0; k < cols.size(); ++k) u.col(static_cast<long>(k)) = ecg.mv.col(cols[k]);
+    yb = sosfiltfilt_columns(bp, u);
+  }
   int used = 0;
-  Eigen::VectorXd sq(n);
+  std::vector<double> sq(static_cast<size_t>(n), 0.0), m(static_cast<size_t>(n)), c;
   for (long k = 0; k < yb.cols(); ++k) {
     const double* y = yb.col(k).data();
-    sq.setZero();
     for (long i = 2; i + 2 < n; ++i) {
       const double d = (2 * y[i + 2] + y[i + 1] - y[i - 1] - 2 * y[i - 2]) * fs / 8.0;
-      sq(i) = d * d;
+      sq[i] = d * d;
     }
-    const Eigen::VectorXd m = moving_average(sq, w);
-    const double scale = percentile(m, 0.98);
+    moving_average(sq.data(), n, w, m.data(), c);
+    const double scale = percentile(m.data(), n, 0.98, scratch);
     if (!(scale > 0)) continue;
-    f.energy += m / scale;
-    f.slope += sq / scale;
+    const double inv = 1.0 / scale;
+    double* e = f.energy.data();
+    double* sl = f.slope.data();
+    for (long i = 0; i < n; ++i) {
+      e[i] += m[i] * inv;
+      sl[i] += sq[i] * inv;
+    }
     ++used;
   }
-  if (used > 0) { f.energy /= used; f.slope /= used; }
+  if (used > 1) { f.energy /= used; f.slope /= used; }
   return f;
 }
 
 // Pan-Tompkins decision over candidate peaks of the fused energy.
-std::vector<long> decide(const Fused& f, double fs, const RPeakOptions& o) {
+std::vector<long> decide(const Fused& f, double fs, const RPeakOptions& o, double median,
+                         std::vector<double>& scratch) {
   const Eigen::VectorXd& e = f.energy;
   const long n = e.size(), refr = std::lround(o.refractory_ms * fs / 1000.0);
   const long tw = std::lround(o.t_wave_ms * fs / 1000.0), hw = std::lround(o.integration_ms * fs / 2000.0);
   std::vector<long> cand;
-  const double floor = o.min_strength * percentile(e, 0.5);
+  const double floor = o.min_strength * median;
   for (long i = 1; i + 1 < n; ++i)
     if (e(i) > e(i - 1) && e(i) >= e(i + 1) && e(i) > 0 && e(i) >= floor) cand.push_back(i);
   // Non-maximum suppression within the refractory period (largest first, ties by time).
@@ -92,7 +104,7 @@ std::vector<long> decide(const Fused& f, double fs, const RPeakOptions& o) {
   double spk = 0, npk = 0;
   for (long t : kept) if (t < learn) spk = std::max(spk, e(t));
   if (spk == 0) spk = e.maxCoeff();
-  { Eigen::VectorXd head = e.head(learn); npk = percentile(head, 0.5); }
+  npk = percentile(e.data(), learn, 0.5, scratch);
   std::vector<long> beats, noise;
   std::vector<double> rr;
   double last_slope = 0;
@@ -137,7 +149,7 @@ std::vector<long> decide(const Fused& f, double fs, const RPeakOptions& o) {
 }
 
 // Sample of the largest interior local maximum of x in [a, b] (the window maximum if none).
-long largest_local_max(const Eigen::VectorXd& x, long a, long b) {
+long largest_local_max(const Eigen::Ref<const Eigen::VectorXd>& x, long a, long b) {
   long best = -1;
   for (long i = a + 1; i < b; ++i)
     if (x(i) >= x(i - 1) && x(i) >= x(i + 1) && (best < 0 || x(i) > x(best))) best = i;
@@ -149,7 +161,7 @@ long largest_local_max(const Eigen::VectorXd& x, long a, long b) {
 // is predominantly negative (QS, rS: the deepest point is more than twice as far below the
 // median as the highest is above it), the largest maximum before the deepest point, i.e.
 // the r wave that precedes the S.
-long refine(const Eigen::VectorXd& x, long a, long b, double median) {
+long refine(const Eigen::Ref<const Eigen::VectorXd>& x, long a, long b, double median) {
   Eigen::Index lo, hi;
   const double mn = x.segment(a, b - a + 1).minCoeff(&lo), mx = x.segment(a, b - a + 1).maxCoeff(&hi);
   lo += a;
@@ -167,15 +179,18 @@ RPeaks detect_r_peaks(const Ecg& ecg, const std::vector<bool>& usable, const RPe
     r.lead_r.resize(0, nl);
     return r;
   }
-  const Fused f = fuse(ecg, usable, o);
-  r.fused = decide(f, ecg.fs_hz, o);
-  const double med = percentile(f.energy, 0.5);
+  std::vector<double> scratch;
+  const Fused f = fuse(ecg, usable, o, scratch);
+  const double med = percentile(f.energy.data(), n, 0.5, scratch);
+  r.fused = decide(f, ecg.fs_hz, o, med, scratch);
   for (long t : r.fused) r.strength.push_back(med > 0 ? f.energy(t) / med : 0.0);
   const long hw = std::lround(o.qrs_half_window_ms * ecg.fs_hz / 1000.0);
   const long nb = static_cast<long>(r.fused.size());
   // QRS extent of each beat: where the fused slope energy (smoothed over 20 ms) stays above
   // 5% of its peak near the fused peak, plus 10 ms each side, within +-qrs_half_window_ms.
-  const Eigen::VectorXd sm = moving_average(f.slope, 2 * std::lround(0.010 * ecg.fs_hz) + 1);
+  Eigen::VectorXd sm(n);
+  std::vector<double> work;
+  moving_average(f.slope.data(), n, 2 * std::lround(0.010 * ecg.fs_hz) + 1, sm.data(), work);
   const long margin = std::lround(0.010 * ecg.fs_hz);
   std::vector<long> qa(static_cast<size_t>(nb)), qb(static_cast<size_t>(nb));
   for (long b = 0; b < nb; ++b) {
@@ -194,11 +209,11 @@ RPeaks detect_r_peaks(const Ecg& ecg, const std::vector<bool>& usable, const RPe
   Eigen::VectorXd prominence = Eigen::VectorXd::Constant(nl, -1.0);
   for (long j = 0; j < nl; ++j) {
     if (!usable[j]) continue;
-    const Eigen::VectorXd x = ecg.mv.col(j);
+    const Eigen::Ref<const Eigen::VectorXd> x = ecg.mv.col(j);
     std::vector<double> prom;
     for (long b = 0; b < nb; ++b) {
       const long a = qa[b], c = qb[b];
-      const double med = percentile(x.segment(a, c - a + 1), 0.5);
+      const double med = percentile(x.data() + a, c - a + 1, 0.5, scratch);
       const long p = refine(x, a, c, med);
       r.lead_r(b, j) = static_cast<int>(p);
       prom.push_back(x(p) - med);

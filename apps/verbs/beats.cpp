@@ -35,6 +35,8 @@ void verb_beats(CLI::App& app) {
   sub->add_option("--lowpass", opt->filter.lowpass_hz, "Low-pass cut-off, Hz (0 = none)")->capture_default_str();
   sub->add_option("--before", opt->before_ms, "Beat window before the R, ms")->check(CLI::NonNegativeNumber)->capture_default_str();
   sub->add_option("--after", opt->after_ms, "Beat window after the R, ms")->check(CLI::NonNegativeNumber)->capture_default_str();
+  sub->add_flag("--no-baseline", [opt](std::int64_t) { opt->baseline = false; },
+                "Do not subtract each beat's isoelectric (PR-segment) level");
   sub->add_option("--reference-lead", opt->reference_lead, "Lead whose R times the beats (default: the most prominent R)");
   sub->callback([c, in, opt, x] {
     const analysis::Ecg raw = analysis::read_ecg(*in);

@@ -1,7 +1,8 @@
 // bench_rpeaks RECORD [--repeat N] [--lead NAME]: runs the study filter and the fused R
 // detector of ecgtwin::analysis on a record, N times, and prints JSON: the per-lead R
 // samples and the mean wall time per call of filtering and of detection (ms), also per lead.
-// With --lead only that lead is used for detection (a single-lead run).
+// With --lead only that lead is read, filtered and used for detection (a single-lead run:
+// its times are those of one lead alone, not a 12-lead run divided by 12).
 #include "analysis/beats.h"
 #include "analysis/ecg_filter.h"
 #include "analysis/r_peaks.h"
@@ -27,15 +28,17 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--lead")) lead = argv[i + 1];
   }
   try {
-    const Ecg raw = standard_12_leads(read_ecg(argv[1]));
+    Ecg raw = standard_12_leads(read_ecg(argv[1]));
     std::vector<std::string> notes;
     const Sos sos = design_study_filter(raw.fs_hz, {}, notes);
-    std::vector<bool> usable(12, lead.empty());
     if (!lead.empty()) {
       const int k = raw.lead_index(lead);
       if (k < 0) throw std::runtime_error("no lead " + lead);
-      usable[k] = true;
+      raw.mv = Eigen::MatrixXd(raw.mv.col(k));
+      raw.leads = {raw.leads[k]};
     }
+    const long nl = raw.mv.cols();
+    std::vector<bool> usable(static_cast<size_t>(nl), true);
     using clock = std::chrono::steady_clock;
     auto cpu = [] {
       timespec t;
@@ -54,7 +57,7 @@ int main(int argc, char** argv) {
     const double c2 = cpu();
     const double filt = std::chrono::duration<double, std::milli>(t1 - t0).count() / repeat;
     const double det = std::chrono::duration<double, std::milli>(t2 - t1).count() / repeat;
-    const int nused = lead.empty() ? 12 : 1;
+    const long nused = nl;
     nlohmann::json j;
     j["units"] = {{"time", "ms"}, {"r", "samples"}};
     j["record"] = argv[1];
@@ -65,12 +68,14 @@ int main(int argc, char** argv) {
     j["detect_cpu_ms"] = (c2 - c1) / repeat;
     j["filter_ms"] = filt;
     j["detect_ms"] = det;
-    j["filter_ms_per_lead"] = filt / 12;
+    j["filter_ms_per_lead"] = filt / nl;
+    j["filter_cpu_ms_per_lead"] = (c1 - c0) / repeat / nl;
+    j["detect_cpu_ms_per_lead"] = (c2 - c1) / repeat / nl;
     j["detect_ms_per_lead"] = det / nused;
     j["beats"] = r.beats;
     j["strength"] = r.strength;
     j["reference_lead"] = r.reference_lead >= 0 ? raw.leads[r.reference_lead] : "";
-    for (long l = 0; l < 12; ++l) {
+    for (long l = 0; l < nl; ++l) {
       std::vector<int> v;
       for (long b = 0; b < r.lead_r.rows(); ++b) v.push_back(r.lead_r(b, l));
       j["lead_r"][raw.leads[l]] = v;

@@ -83,12 +83,16 @@ def main():
                "fused_12_leads": {
                    "filter_ms_per_lead": ours["filter_ms_per_lead"],
                    "detect_ms_per_lead": ours["detect_ms_per_lead"],
+                   "filter_cpu_ms_per_lead": ours["filter_cpu_ms_per_lead"],
+                   "detect_cpu_ms_per_lead": ours["detect_cpu_ms_per_lead"],
                    "lead_II": score(ours["lead_r"]["II"], ann["II"], fs),
                    "all_leads_own_annotations": {n: score(ours["lead_r"][n], ann[n], fs) for n in NAMES},
                },
                "lead_II_only": {
                    "detect_ms_per_lead": ours_ii["detect_ms_per_lead"],
                    "filter_ms_per_lead": ours_ii["filter_ms_per_lead"],
+                   "detect_cpu_ms_per_lead": ours_ii["detect_cpu_ms_per_lead"],
+                   "filter_cpu_ms_per_lead": ours_ii["filter_cpu_ms_per_lead"],
                    "lead_II": score(ours_ii["lead_r"]["II"], ann["II"], fs),
                }}}
     tot = {"annotated": 0, "matched": 0, "detected": 0, "within_10ms": 0, "max_error_ms": 0.0}
@@ -120,22 +124,35 @@ def main():
                 peers[name] = {"error": str(e)}
                 continue
             reps = 20
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             for _ in range(reps):
                 fn(x)
             ms = (time.perf_counter() - t0) * 1000.0 / reps
-            peers[name] = {"ms_per_lead": ms, "lead_II": score([int(v) for v in r], ann["II"], fs)}
+            cpu = (time.process_time() - c0) * 1000.0 / reps
+            peers[name] = {"ms_per_lead": ms, "cpu_ms_per_lead": cpu,
+                           "lead_II": score([int(v) for v in r], ann["II"], fs)}
         out["py_ecg_detectors"] = peers
         best = min(p["ms_per_lead"] for p in peers.values() if "ms_per_lead" in p)
         o, one = out["ecgtwin"]["fused_12_leads"], out["ecgtwin"]["lead_II_only"]
         fused = o["detect_ms_per_lead"] + o["filter_ms_per_lead"]
         single = one["detect_ms_per_lead"] + one["filter_ms_per_lead"]
         pt = peers.get("pan_tompkins", {}).get("ms_per_lead")
+        best_cpu = min(p["cpu_ms_per_lead"] for p in peers.values() if "cpu_ms_per_lead" in p)
+        pt_cpu = peers.get("pan_tompkins", {}).get("cpu_ms_per_lead")
+        fused_cpu = o["detect_cpu_ms_per_lead"] + o["filter_cpu_ms_per_lead"]
+        single_cpu = one["detect_cpu_ms_per_lead"] + one["filter_cpu_ms_per_lead"]
         out["speedup"] = {
+            "note": "single lead: that lead alone read, filtered (study filter) and detected",
             "fastest_peer_ms_per_lead": best,
             "fused_filter_and_detect_vs_fastest_peer": best / fused,
             "single_lead_filter_and_detect_vs_fastest_peer": best / single,
-            "single_lead_filter_and_detect_vs_pan_tompkins": pt / single if pt else None}
+            "single_lead_filter_and_detect_vs_pan_tompkins": pt / single if pt else None,
+            "single_lead_detect_only_vs_pan_tompkins": pt / one["detect_ms_per_lead"] if pt else None,
+            "cpu": {"fastest_peer_ms_per_lead": best_cpu,
+                    "fused_filter_and_detect_vs_fastest_peer": best_cpu / fused_cpu,
+                    "single_lead_filter_and_detect_vs_pan_tompkins": pt_cpu / single_cpu if pt_cpu else None,
+                    "single_lead_detect_only_vs_pan_tompkins":
+                        pt_cpu / one["detect_cpu_ms_per_lead"] if pt_cpu else None}}
     print(json.dumps(out, indent=1))
 
 

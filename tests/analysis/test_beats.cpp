@@ -75,3 +75,37 @@ TEST(AnalysisBeats, NothingUsableOrNoBeatIsAlgorithmError) {
     EXPECT_NE(std::string(e.what()).find("no detectable beat"), std::string::npos) << e.what();
   }
 }
+
+// Per-beat baseline correction. Analytic case: identical synthetic beats, each shifted by
+// its own constant offset (steps between the beat windows); the synthetic beat is ~0
+// (< 1e-5 mV) in its PR segment, so the corrected beats must equal the unshifted beats
+// and the subtracted levels must equal the offsets. Without correction the offsets show
+// up as beat-to-beat variability.
+TEST(AnalysisBeats, BaselineCorrectionRemovesPerBeatOffsets) {
+  auto s = synth::make_synthetic(500, 10.0, 1000, 0.0, 0.0, 0.0);
+  const std::vector<double> offset = {0.0, 0.12, -0.08, 0.2, 0.05, -0.15, 0.1, -0.02, 0.07, 0.0};
+  const long n = s.ecg.samples();
+  for (size_t b = 0; b < s.r_samples.size(); ++b) {
+    const long from = b == 0 ? 0 : s.r_samples[b] - 225, to = b + 1 < s.r_samples.size() ? s.r_samples[b + 1] - 225 : n;
+    s.ecg.mv.middleRows(from, to - from).array() += offset[b];
+  }
+  BeatOptions o;
+  o.filter.highpass_hz = 0; // a step would make the 0.05 Hz high-pass drift for seconds
+  o.filter.mains_hz = 0;    // and the notch ring
+  o.after_ms = 400;         // windows end before the next step
+  o.checks.saturated_fraction = 2.0; // noise-free flat stretches are not clipping here
+  const BeatAnalysis a = analyse_beats(s.ecg, o);
+  ASSERT_GE(a.matrix.size(), 8u);
+  ASSERT_EQ(a.iso_start_ms.size(), a.matrix.size());
+  for (size_t k = 0; k < a.matrix.size(); ++k) {
+    const long b = a.used_beats[k];
+    EXPECT_GE(a.iso_start_ms[k], -120.0);
+    EXPECT_LE(a.iso_start_ms[k], -50.0);
+    for (long j = 0; j < 12; ++j) EXPECT_NEAR(a.baseline_mv(static_cast<long>(k), j), offset[b], 1e-4) << "beat " << b;
+  }
+  for (long j = 0; j < 12; ++j) EXPECT_LT(a.variability[j].rms_deviation_uv, 0.5) << "lead " << j;
+  o.baseline = false;
+  const BeatAnalysis raw = analyse_beats(s.ecg, o);
+  EXPECT_EQ(raw.baseline_mv.cwiseAbs().maxCoeff(), 0.0);
+  for (long j = 0; j < 12; ++j) EXPECT_GT(raw.variability[j].rms_deviation_uv, 50.0) << "lead " << j;
+}

@@ -8,7 +8,8 @@
 # UNREACHED=fill: the generated small anatomy has a few endocardial nodes (4-13) that no
 # stimulus reaches; they take the time of the nearest reached node (fill_unreached.py).
 # Environment: ECGTWIN_EXE (binary), ECGTWIN_SHARED (shared data, default ../shared),
-# DEMO_JOBS (make -j, default 2), DEMO_MAKEFLAGS (extra make variables, e.g. "SOBOL=4").
+# DEMO_JOBS (make -j, default 2), DEMO_MAKEFLAGS (extra make variables, e.g. "SOBOL=4"),
+# DEMO_HALO_FLAGS (extra `halo` flags, e.g. "--radius 75").
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-$root/demo-out}
@@ -23,9 +24,17 @@ if [[ ! -s "$out/small.vtu" ]]; then
   "$e" anatomy --preset small -o "$out/small.vtu" -q
 fi
 t_anatomy=$((SECONDS - start))
+# The anatomical variation needs `halo` to accept the model; otherwise it is left out, saying why.
+anatomy=auto
+if "$e" --help | grep -Eq '^ +halo '; then
+  if ! msg=$("$e" halo "$out/small.vtu" ${DEMO_HALO_FLAGS:-} -o "$out/halo-check" -q 2>&1); then
+    echo "demo: anatomical variation left out, halo refuses the model: $msg" >&2; anatomy=skip
+  fi
+  rm -rf "$out/halo-check"
+fi
 # shellcheck disable=SC2086
 make -f "$root/pipelines/study.mk" -j "${DEMO_JOBS:-2}" MODEL="$out/small.vtu" OUT="$out/study" \
-     ECGTWIN="$e" SHARED="$shared" UNREACHED=fill ${DEMO_MAKEFLAGS:-} >"$out/study.log" 2>&1 || {
+     ECGTWIN="$e" SHARED="$shared" UNREACHED=fill ANATOMY=$anatomy HALO_FLAGS="${DEMO_HALO_FLAGS:-}" ${DEMO_MAKEFLAGS:-} >"$out/study.log" 2>&1 || {
   tail -n 30 "$out/study.log" >&2; echo "demo: the study failed, log in $out/study.log" >&2; exit 1; }
 t_total=$((SECONDS - start))
 grep '^study:' "$out/study.log" | grep -v 'study: report' >&2 || true

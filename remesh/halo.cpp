@@ -95,17 +95,43 @@ HaloParts carve_halo(const TetMesh& model, const TagTable& table, const HaloOpti
   TetMesh marks;
   marks.V = model.V, marks.T = model.T, marks.tag.resize(nt);
   for (long t = 0; t < nt; ++t) marks.tag(t) = cut[size_t(t)] ? 1 : 0;
-  const Boundary cb = boundary_of(marks, {1});
-  for (long f = 0; f < cb.F.rows(); ++f)
-    if (cb.neighbour(f) < 0) {
-      double d = 1e300;
-      for (long v = 0; v < cb.F.rows(); ++v)
-        if (cb.neighbour(v) < 0)
-          for (int k = 0; k < 3; ++k) d = std::min(d, (model.V.row(cb.F(v, k)).transpose() - c).norm());
-      throw AlgorithmError(fmt("halo: the ball of radius %.3f mm (cut at %.3f mm) reaches the model's outer boundary, %.3f mm from the centre; "
-                               "the largest radius that fits is about %.3f mm (give a smaller --radius or --max-translation)",
-                               R, p.carve_radius, d, d - (o.gap + 1) * p.sphere_edge));
+  // The cut must stay inside the model: no cut cell on the model's outer boundary. The
+  // radius that would fit: the cells on that boundary must keep all vertices beyond the cut.
+  auto require_inside = [&] {
+    const Boundary all = boundary_of(marks, {0, 1});
+    double fit = 1e300;
+    bool reaches = false;
+    for (long f = 0; f < all.F.rows(); ++f) {
+      const long t = all.tet(f);
+      if (cut[size_t(t)]) reaches = true;
+      if (is_heart[size_t(t)]) continue;
+      for (int k = 0; k < 4; ++k) fit = std::min(fit, (model.V.row(model.T(t, k)).transpose() - c).norm());
     }
+    if (reaches)
+      throw AlgorithmError(fmt("halo: the ball of radius %.3f mm (cut at %.3f mm) reaches the model's outer boundary; "
+                               "the largest radius that fits is about %.3f mm (the cells on the boundary come to %.3f mm "
+                               "from the centre; give a smaller --radius or --max-translation)",
+                               R, p.carve_radius, fit - o.gap * p.sphere_edge, fit));
+  };
+  require_inside();
+  // Where the interface of the kept cells is not edge-manifold, cut the kept cells at the
+  // offending edges' points too (a few rounds).
+  Boundary J;
+  for (int round = 0;; ++round) {
+    J = interface_between(marks, {0}, {1});
+    const SurfaceCheck jc = check_surface(model.V, J.F, 1 << 30);
+    if (jc.closed()) break;
+    if (round == 8) throw AlgorithmError("halo: the carved interface is not a closed manifold surface (" + std::to_string(jc.boundary_edges.count + jc.nonmanifold_edges.count) + " bad edges); try another --radius or --gap");
+    std::vector<char> bad(size_t(model.V.rows()), 0);
+    for (const auto* list : {&jc.boundary_edges, &jc.nonmanifold_edges})
+      for (const auto& e : list->examples)
+        for (long v : e) bad[size_t(v)] = 1;
+    for (long t = 0; t < nt; ++t)
+      if (!cut[size_t(t)])
+        for (int k = 0; k < 4; ++k)
+          if (bad[size_t(model.T(t, k))]) cut[size_t(t)] = 1, keep[size_t(t)] = 0, marks.tag(t) = 1;
+  }
+  require_inside();
   for (long t = 0; t < nt; ++t) {
     if (!cut[size_t(t)] || is_heart[size_t(t)]) continue;
     const double vol = tet_signed_volume(model.V.row(model.T(t, 0)), model.V.row(model.T(t, 1)), model.V.row(model.T(t, 2)), model.V.row(model.T(t, 3)));
@@ -116,9 +142,6 @@ HaloParts carve_halo(const TetMesh& model, const TagTable& table, const HaloOpti
   std::sort(p.cut.begin(), p.cut.end(), [](const HaloCut& a, const HaloCut& b) { return a.tag < b.tag; });
   // Outer: kept cells, then the layer between their inner boundary J and the sphere.
   Submesh outer = extract_cells(model, keep);
-  const Boundary J = interface_between(marks, {0}, {1});
-  const SurfaceCheck jc = check_surface(model.V, J.F);
-  if (!jc.closed()) throw AlgorithmError("halo: the carved interface is not a closed manifold surface (" + std::to_string(jc.boundary_edges.count + jc.nonmanifold_edges.count) + " bad edges); try another --radius or --gap");
   Eigen::VectorXi to_outer = Eigen::VectorXi::Constant(model.V.rows(), -1);
   for (long v = 0; v < outer.point_parent.size(); ++v) to_outer(outer.point_parent(v)) = int(v);
   // Region points: the outer points used by J (as they are), then the sphere's points.

@@ -18,7 +18,8 @@ ElectrodeSets place_electrode_sets(const SurfaceMesh& skin, const UtcFrame& fram
   for (const auto& e : sites) s.reference.push_back(placer.place(e.name, e.z, e.phi));
   if (o.perturb)
     for (const auto& p : study_perturbations(o.perturbation))
-      s.perturbed.push_back(perturb(placer, sites, s.reference, p, o.perturbation.only));
+      s.perturbed.push_back(perturb(placer, sites, s.reference, p, o.perturbation.only, o.perturbation.clip,
+                                   o.perturbation.clip_margin));
   if (o.grid > 0) s.grid = surface_grid(placer, o.grid);
   s.grid_rows = o.grid;
   return s;
@@ -82,8 +83,12 @@ void write_electrode_sets(const ElectrodeSets& s, const ElectrodeOutputs& o) {
   json sets = json::array();
   for (const auto& p : s.perturbed) {
     const Perturbation& q = p.perturbation;
-    json m = {{"id", q.id}, {"dz", q.dz}, {"dphi", q.dphi}, {"moved", q.moved}};
+    json clipped = json::array();
+    for (size_t i = 0; i < p.electrodes.size(); ++i)
+      if (p.clipped[i]) clipped.push_back(p.electrodes[i].name);
+    json m = {{"id", q.id}, {"dz", q.dz}, {"dphi", q.dphi}, {"moved", q.moved}, {"clipped", clipped}};
     json j = set_json(p.electrodes, &p.displacement, o);
+    for (size_t i = 0; i < p.electrodes.size(); ++i) j["electrodes"][i]["clipped"] = bool(p.clipped[i]);
     j["perturbation"] = m;
     if (!o.json.empty()) {
       m["file"] = sibling_path(o.json, q.id);

@@ -42,7 +42,7 @@ std::vector<Perturbation> study_perturbations(const PerturbOptions& o) {
 
 PerturbedSet perturb(const SkinPlacer& placer, const std::vector<Site>& sites,
                      const std::vector<Placed>& reference, const Perturbation& p,
-                     const std::vector<std::string>& only) {
+                     const std::vector<std::string>& only, bool clip, double margin) {
   PerturbedSet s;
   s.perturbation = p;
   for (size_t i = 0; i < sites.size(); ++i) {
@@ -50,8 +50,19 @@ PerturbedSet perturb(const SkinPlacer& placer, const std::vector<Site>& sites,
     const bool moves = (p.moved.empty() ||
                         std::find(p.moved.begin(), p.moved.end(), e.name) != p.moved.end()) &&
                        (only.empty() || std::find(only.begin(), only.end(), e.name) != only.end());
+    double z = e.z + (moves ? p.dz : 0.0);
+    const bool clamp = moves && clip && (z < 0 || z > 1);
+    if (clamp) {
+      const double to = z < 0 ? margin : 1.0 - margin;
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "electrode %s under perturbation %s: z = %.4f is off the torso, placed at z = %g (just inside the %s closed section)",
+                    e.name.c_str(), p.id.c_str(), z, to, z < 0 ? "lowest" : "highest");
+      s.warnings.emplace_back(buf);
+      z = to;
+    }
+    s.clipped.push_back(clamp);
     try {
-      s.electrodes.push_back(moves ? placer.place(e.name, e.z + p.dz, e.phi + p.dphi) : reference[i]);
+      s.electrodes.push_back(moves ? placer.place(e.name, z, e.phi + p.dphi) : reference[i]);
     } catch (const AlgorithmError& err) {
       throw AlgorithmError(std::string(err.what()) + " under perturbation " + p.id);
     }

@@ -18,6 +18,12 @@ struct PerturbOptions {
   /// Only these electrodes are moved (the others keep their reference position in every
   /// set); empty = all. Names must be known electrodes (UsageError otherwise).
   std::vector<std::string> only;
+  /// An electrode whose perturbed z leaves the closed band [0, 1] (R and L near the
+  /// shoulders under +20% SI, F low on the abdomen under -20%): true = placed at the band
+  /// end (z clamped to clip_margin or 1 - clip_margin, just inside the lowest / highest
+  /// closed section, phi as perturbed) with a warning naming it; false = refused.
+  bool clip = true;
+  double clip_margin = 1e-3;
 };
 
 /// One perturbation: a UTC offset applied to some or all electrodes.
@@ -36,12 +42,17 @@ struct PerturbedSet {
   Perturbation perturbation;
   std::vector<Placed> electrodes;    ///< same order as the reference
   std::vector<double> displacement;  ///< mm, |xyz - reference xyz| per electrode
+  std::vector<bool> clipped;         ///< per electrode: its z was clamped to the band
+  std::vector<std::string> warnings; ///< one per clipped electrode, naming it
 };
 
-/// Places the reference sites moved by one perturbation (phi wraps around). Throws
-/// AlgorithmError naming the electrode and the perturbation if one falls off the torso.
+/// Places the reference sites moved by one perturbation (phi wraps around; z clamped to
+/// [margin, 1 - margin] with a warning when `clip`). Throws AlgorithmError naming the electrode and the
+/// perturbation if one falls off the torso (z outside [0, 1] without `clip`, or a ray that
+/// misses the skin).
 PerturbedSet perturb(const SkinPlacer& placer, const std::vector<Site>& sites,
                      const std::vector<Placed>& reference, const Perturbation& p,
-                     const std::vector<std::string>& only = {});
+                     const std::vector<std::string>& only = {}, bool clip = false,
+                     double margin = 1e-3);
 
 } // namespace ecgtwin::coords

@@ -32,6 +32,9 @@ void verb_electrodes(CLI::App& app) {
   sub->add_option("--perturb-only", o->perturbation.only,
                   "Move only these electrodes (comma-separated, e.g. V1,V2,V3,V4,V5,V6)")
       ->delimiter(',')->needs(perturb);
+  sub->add_flag("--no-clip", [o](std::int64_t) { o->perturbation.clip = false; },
+                "Refuse a perturbation that moves an electrode off the closed band (default: "
+                "place it at the band end with a warning naming it)")->needs(perturb);
   sub->add_option("--manifest", out->manifest,
                   "Manifest of the perturbed sets (default: OUTPUT_manifest.json)")->needs(perturb);
   sub->add_option("--grid", o->grid, "Also write a body-surface grid of N x 2N skin points")
@@ -53,6 +56,8 @@ void verb_electrodes(CLI::App& app) {
     if (o->grid > 0 && out->grid.empty()) out->grid = coords::sibling_path(c->output, "grid");
     if (o->grid == 0) out->grid.clear();
     coords::write_electrode_sets(sets, *out);
+    for (const auto& p : sets.perturbed)
+      for (const auto& w : p.warnings) log(*c, "electrodes", "warning: " + w);
     double worst = 0;
     for (const auto& p : sets.perturbed)
       for (double d : p.displacement) worst = std::max(worst, d);

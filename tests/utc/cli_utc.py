@@ -119,8 +119,20 @@ def main():
                for s in m["perturbations"] if not s["id"].startswith("v1v4up"))
     run("electrodes", "utc.vtp", "-o", "bad.json", "--perturb", "--perturb-only", "V1,X9", rc=2, err="X9")
 
+    # The full standard layout: R, L (+20% SI) and F (-20% SI) are placed at the band ends,
+    # with a warning naming them; --no-clip refuses instead, naming R.
+    r = subprocess.run([EXE, "electrodes", "utc.vtp", "-o", "full.json", "--perturb", "--steps", "2"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "warning: electrode R under perturbation si+0.200" in r.stderr, r.stderr
+    assert "warning: electrode F under perturbation si-0.200" in r.stderr, r.stderr
+    m = json.load(open("full_manifest.json"))
+    clipped = {s["id"]: s["clipped"] for s in m["perturbations"]}
+    assert clipped["si+0.200"] == ["R", "L"] and clipped["si-0.200"] == ["F"] and clipped["circ+0.100"] == [], clipped
+    assert all(min(s["displacement_mm"].values()) > 5 for s in m["perturbations"] if not s["id"].startswith("v1v4up"))
+
     # Bad input.
-    run("electrodes", "utc.vtp", "-o", "bad.json", "--perturb", rc=1, err="electrode R")
+    run("electrodes", "utc.vtp", "-o", "bad.json", "--perturb", "--no-clip", rc=1, err="electrode R")
     json.dump({"electrodes": [{"name": "V13", "utc": {"z": 0.5, "phi": 0}}]}, open("v13.json", "w"))
     run("electrodes", "utc.vtp", "--layout", "v13.json", "-o", "bad.json", rc=3, err="V13")
     json.dump({"electrodes": [{"name": "V1", "utc": {"z": 1.2, "phi": 0}}]}, open("off.json", "w"))

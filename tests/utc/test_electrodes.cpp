@@ -7,6 +7,7 @@
 #include "geometry/errors.h"
 #include "synthetic_torso.h"
 
+#include <algorithm>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <random>
@@ -186,6 +187,7 @@ TEST(Electrodes, FallingOffTheTorsoIsNamed) {
   }
   ElectrodeOptions o;
   o.perturb = true; // R at z = 0.8846 + 0.2 leaves the band
+  o.perturbation.clip = false;
   try {
     place_electrode_sets(f.skin, f.utc.frame, standard_layout(), o);
     FAIL();
@@ -198,6 +200,37 @@ TEST(Electrodes, FallingOffTheTorsoIsNamed) {
   const auto holed = test::remove_faces(f.skin, [&](const Eigen::Vector3d& c) { return (c - v2.xyz).norm() < 25; });
   const SkinPlacer p2(holed, f.utc.frame);
   EXPECT_THROW(p2.place("V2", 0.69, 0.07), AlgorithmError);
+}
+
+// The full standard layout under the study's perturbations: R and L (z = 0.8846) leave the
+// band under +20% SI and F (z = 0.1538) under -20% SI; they are placed on the highest /
+// lowest closed section (z = 1 / 0) with a warning naming them, the others move in full.
+TEST(Electrodes, FullLayoutPerturbationsClipToTheBand) {
+  Fixture f(true);
+  const auto sites = standard_layout();
+  ElectrodeOptions o;
+  o.perturb = true;
+  o.perturbation.steps = 2;
+  const ElectrodeSets s = place_electrode_sets(f.skin, f.utc.frame, sites, o);
+  ASSERT_EQ(s.perturbed.size(), 10u);
+  for (const auto& p : s.perturbed) {
+    ASSERT_EQ(p.clipped.size(), sites.size());
+    for (size_t i = 0; i < sites.size(); ++i) {
+      const bool moved = p.perturbation.moved.empty() || (i >= 3 && i < 7);
+      const double want = sites[i].z + (moved ? p.perturbation.dz : 0.0);
+      const bool off = want < 0 || want > 1;
+      EXPECT_EQ(bool(p.clipped[i]), off) << p.perturbation.id << " " << sites[i].name;
+      EXPECT_NEAR(p.electrodes[i].z, std::clamp(want, 1e-3, 1.0 - 1e-3), 1e-6) << p.perturbation.id << " " << sites[i].name;
+      const std::string name = "electrode " + sites[i].name + " ";
+      const bool warned = std::any_of(p.warnings.begin(), p.warnings.end(),
+                                      [&](const std::string& w) { return w.rfind(name, 0) == 0; });
+      EXPECT_EQ(warned, off) << p.perturbation.id << " " << sites[i].name;
+    }
+  }
+  // si+0.200 clips R and L only; si-0.200 clips F only; circ moves clip nothing.
+  EXPECT_EQ(s.perturbed[1].warnings.size(), 2u);
+  EXPECT_EQ(s.perturbed[3].warnings.size(), 1u);
+  EXPECT_TRUE(s.perturbed[5].warnings.empty());
 }
 
 TEST(Electrodes, GridCoversTheBand) {

@@ -20,8 +20,10 @@ void verb_ecg(CLI::App& app) {
   sub->add_option("--duration", o->ecg.duration_ms, "Duration (ms)")->capture_default_str();
   sub->add_option("--dt", o->ecg.dt_ms, "Time step (ms)")->capture_default_str();
   add_output(sub, *c, "ECG CSV: time_ms,I,II,III,aVR,aVL,aVF,V1..V6 (mV)");
+  add_threads(sub, *c);
   add_quiet(sub, *c);
   sub->callback([c, o] {
+    const auto limit = apply_threads(*c);
     const LeadWeights lw = read_lead_weights(o->weights);
     const ApTemplate ap = o->ap.empty() ? ApTemplate{} : read_ap_template(o->ap);
     const Eigen::VectorXd T = read_model_activation(o->activation, o->map, lw);

@@ -54,12 +54,15 @@ int NearestNode::nearest(const Eigen::Vector3d& p) const {
       if (k < 0 || k >= n_[2]) continue;
       for (long j = c[1] - r; j <= c[1] + r; ++j) {
         if (j < 0 || j >= n_[1]) continue;
-        const bool shell_jk = std::abs(k - c[2]) == r || std::abs(j - c[1]) == r;
-        for (long i = c[0] - r; i <= c[0] + r; i += (shell_jk ? 1 : std::max(2 * r, 1L))) {
-          if (i < 0 || i >= n_[0]) continue;
-          const std::uint64_t kk = key(i, j, k);
-          auto it = std::lower_bound(keys_.begin(), keys_.end(), kk);
-          for (; it != keys_.end() && *it == kk; ++it) {
+        // Cells (i, j, k) of one row are consecutive in key order: one binary search per
+        // run of cells, then a forward scan. Rows on the shell are scanned whole, rows
+        // inside it only at their two end cells.
+        auto scan = [&](long ia, long ib) {
+          ia = std::max(0L, ia);
+          ib = std::min(n_[0] - 1, ib);
+          if (ia > ib) return;
+          const std::uint64_t last = key(ib, j, k);
+          for (auto it = std::lower_bound(keys_.begin(), keys_.end(), key(ia, j, k)); it != keys_.end() && *it <= last; ++it) {
             const int id = ids_[size_t(it - keys_.begin())];
             const double d2 = (V_.row(id).transpose() - p).squaredNorm();
             if (d2 < best_d2 || (d2 == best_d2 && id < best)) {
@@ -67,6 +70,12 @@ int NearestNode::nearest(const Eigen::Vector3d& p) const {
               best = id;
             }
           }
+        };
+        if (r == 0 || std::abs(k - c[2]) == r || std::abs(j - c[1]) == r) {
+          scan(c[0] - r, c[0] + r);
+        } else {
+          scan(c[0] - r, c[0] - r);
+          scan(c[0] + r, c[0] + r);
         }
       }
     }

@@ -1,5 +1,8 @@
-"""pipelines/study.mk on the tiny model with a reduced set (SUBSET=2: two variants per
-experiment, two recordings): `make -j2` builds everything and the report; a second run is
+"""pipelines/study.mk on a tiny model with a reduced set (SUBSET=2: two variants per
+experiment, two recordings). The model is the tiny preset with the heart scaled by 0.7
+(`anatomy --preset tiny --heart-scale 0.7`, ~3 s CPU) and the halo sized for small moves
+(HALO_FLAGS), because `halo` cannot fit the study's ball in the tiny torso; the anatomy
+variants are rot-pa+10 and sca-10 (both scaling modes). `make -j2` builds everything and the report; a second run is
 up to date (`make -q` exits 0); deleting one variant's ECG makes `make -n` list exactly its
 own ECG, its experiment's metrics and the report (no lead field, no other ECG); the report
 passes the Chromium checks (check_report.py)."""
@@ -14,10 +17,14 @@ import check_report  # noqa: E402
 exe = os.environ["ECGTWIN"]
 src = os.environ["ECGTWIN_SOURCE_DIR"]
 shared = os.environ.get("ECGTWIN_SHARED", os.path.join(src, "..", "shared"))
+model = os.path.abspath("tiny07.vtu")
+if not os.path.exists(model):
+    subprocess.run([exe, "anatomy", "--preset", "tiny", "--heart-scale", "0.7", "-o", model, "-q"], check=True)
+halo = ["--max-translation", "3", "--max-rotation", "5", "--max-scale", "1.05"]
 args = ["make", "-f", os.path.join(src, "pipelines", "study.mk"), f"ECGTWIN={exe}",
-        f"MODEL={os.path.join(src, 'meshes', 'tiny.vtu')}", "OUT=study", f"SHARED={shared}",
+        f"MODEL={model}", "OUT=study", f"SHARED={shared}", "UNREACHED=fill",
         "SUBSET=2", "STUDY_VARIANTS=rot-pa+10 sca-10", "SOBOL=1", "BSPM_ROWS=6",
-        "ANATOMY=" + check_report.anatomy_mode(exe, os.path.join(src, "meshes", "tiny.vtu"))]
+        "HALO_FLAGS=" + " ".join(halo), "ANATOMY=" + check_report.anatomy_mode(exe, model, halo)]
 
 
 def make(*extra, expect=0):
@@ -61,6 +68,10 @@ cmds = [l for l in make("-n").stdout.splitlines() if l.startswith(exe)]
 assert len([c for c in cmds if " leadfield " in c]) == 1 and len([c for c in cmds if " ecg " in c]) == 1, cmds
 
 have_anatomy = os.path.exists("study/anatomy/metrics.csv")
+if have_anatomy:  # both scaling modes ran, through the remeshed models
+    for f in ("rot-pa+10_act", "sca-10_act", "sca-10_cv"):
+        assert os.path.getsize(f"study/anatomy/ecg/{f}.csv") > 0, f
+    assert not os.path.exists("study/anatomy/ecg/rot-pa+10_cv.csv")
 figs = ("conductivity_envelope", "conductivity_heatmap", "conductivity_bars", "electrodes_envelope",
         "electrodes_heatmap", "electrodes_map", "electrodes_l2", "bspm")
 if os.path.isdir(os.path.join(shared, "data", "ecg")):

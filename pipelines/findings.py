@@ -55,7 +55,8 @@ def lead_rows(ametrics):
                               ("orientation", "rot-", "Leads most sensitive to heart orientation")):
         top, vs = sensitive_leads(ametrics, prefix) if ametrics else (None, [])
         if top is None:
-            rows.append((what, STUDY[key][0], "not run (no such variant in this run)", "—"))
+            why = "no such variant in this run" if ametrics else "the anatomy experiment did not run"
+            rows.append((what, STUDY[key][0], f"not run ({why})", "—"))
             continue
         ours = ", ".join(f"{lead} ({s:.3f})" for lead, s in top) + \
             f" — mean rmse over the {len(vs)} {prefix}* variants"
@@ -71,7 +72,7 @@ def scaling_row(anatomy_ecg, have):
             shifts[v] = lag_ms(t, R, read_ecg(anatomy_ecg(v))[1])
     if not shifts:
         return ("Time shift of the ±10 % scalings", STUDY["scaling"][0],
-                "not run (no scaling variant in this run)", "—")
+                "not run (no scaling variant in this run, or no anatomy experiment)", "—")
     ours = "; ".join(f"{v}: {s:+.0f} ms" for v, s in shifts.items())
     cv = [s for v, s in shifts.items() if v.endswith("_cv")]
     if len(cv) == 2 and cv[0] > 0 > cv[1]:

@@ -69,14 +69,17 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
     for (int k = 0; k < 3; ++k) HF(f, k) = heart_local[size_t(hF(f, k))];
   Tris boundary(SF.rows() + HF.rows(), 3);
   boundary << SF, HF;
-  // Gmsh, then CGAL; the better minimum dihedral angle wins.
+  // Gmsh, then CGAL; the best minimum dihedral angle wins.
+  auto alg_name = [](int a) { return std::string(a == 10 ? "hxt" : a == 1 ? "delaunay" : "algorithm " + std::to_string(a)); };
   auto t = std::chrono::steady_clock::now();
   RegionMesh g = fill_region(P, SF, {HF}, o.fill);
   r.seconds_gmsh = since(t);
   r.gmsh_tets = g.T.rows();
   r.gmsh = summarize_quality(tet_quality(g.V, g.T));
+  r.candidates.push_back({"gmsh " + alg_name(o.fill.algorithm), g.T.rows(), r.gmsh.min_dihedral, r.seconds_gmsh, ""});
   RegionMesh best = g;
-  r.method = "gmsh";
+  double best_min = r.gmsh.min_dihedral;
+  r.method = r.candidates.back().name;
   if (o.iterations > 0) {
     t = std::chrono::steady_clock::now();
     ImproveOptions io;
@@ -86,15 +89,33 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
     io.centre = halo.sphere.centre, io.radius = halo.sphere.radius;
     Eigen::VectorXi to_halo(heart.V.rows());
     for (long v = 0; v < heart.V.rows(); ++v) to_halo(v) = heart_local[size_t(v)];
+    RemeshCandidate cand{r.method + " + cgal", 0, 0, 0, ""};
     try {
       RegionMesh c = improve_halo(g, int(nb), boundary, heart.V, heart.T, hF, to_halo, io);
       const QualitySummary q = summarize_quality(tet_quality(c.V, c.T));
-      if (q.min_dihedral >= r.gmsh.min_dihedral) best = std::move(c), r.method = "gmsh+cgal";
-      else r.method = "gmsh (the cgal pass lowered the minimum dihedral angle)";
+      cand.tets = c.T.rows(), cand.min_dihedral = q.min_dihedral;
+      if (q.min_dihedral >= best_min) best = std::move(c), best_min = q.min_dihedral, r.method = cand.name;
     } catch (const AlgorithmError& e) {
-      r.method = std::string("gmsh (cgal pass rejected: ") + e.what() + ")";
+      cand.note = e.what();
     }
-    r.seconds_cgal = since(t);
+    r.seconds_cgal = cand.seconds = since(t);
+    r.candidates.push_back(cand);
+  }
+  if (best_min < o.min_dihedral_goal) {
+    t = std::chrono::steady_clock::now();
+    FillOptions other = o.fill;
+    other.algorithm = o.fill.algorithm == 10 ? 1 : 10;
+    RemeshCandidate cand{"gmsh " + alg_name(other.algorithm), 0, 0, 0, ""};
+    try {
+      RegionMesh h = fill_region(P, SF, {HF}, other);
+      const QualitySummary q = summarize_quality(tet_quality(h.V, h.T));
+      cand.tets = h.T.rows(), cand.min_dihedral = q.min_dihedral;
+      if (q.min_dihedral > best_min) best = std::move(h), best_min = q.min_dihedral, r.method = cand.name;
+    } catch (const AlgorithmError& e) {
+      cand.note = e.what();
+    }
+    cand.seconds = since(t);
+    r.candidates.push_back(cand);
   }
   // Assemble.
   const long no = halo.outer.V.rows(), nho = heart.V.rows(), nto = halo.outer.T.rows(), nth = heart.T.rows();
@@ -145,6 +166,13 @@ nlohmann::ordered_json report_json(const RemeshReport& r) {
   nlohmann::ordered_json j;
   j["units"] = {{"length", "mm"}, {"volume", "mm^3"}, {"angle", "deg"}, {"time", "s"}};
   j["method"] = r.method;
+  nlohmann::ordered_json cands = nlohmann::ordered_json::array();
+  for (const auto& c : r.candidates) {
+    nlohmann::ordered_json e{{"name", c.name}, {"tets", c.tets}, {"min_dihedral_deg", c.min_dihedral}, {"seconds", c.seconds}};
+    if (!c.note.empty()) e["failed"] = c.note;
+    cands.push_back(e);
+  }
+  j["candidates"] = cands;
   j["clearance"] = {{"distance", r.clearance.distance}, {"minimum", r.minimum_clearance},
                     {"heart_point", {r.clearance.heart_point.x(), r.clearance.heart_point.y(), r.clearance.heart_point.z()}}};
   j["halo"] = q(r.final);

@@ -16,6 +16,17 @@ struct RemeshOptions {
   int iterations = 3;          ///< CGAL passes; 0: no CGAL pass
   double cgal_seconds = 120;   ///< bound of the CGAL run
   double clearance = -1;       ///< mm; < 0: the halo.json "clearance"
+  /// If the best minimum dihedral angle so far is below this (deg), the other Gmsh
+  /// algorithm (HXT for Delaunay and back) is tried too and kept if better. 0: never.
+  double min_dihedral_goal = 12;
+};
+
+/// One mesh tried for the halo.
+struct RemeshCandidate {
+  std::string name;
+  long tets = 0;
+  double min_dihedral = 0, seconds = 0;
+  std::string note;  ///< why it failed, if it did
 };
 
 /// What happened, for quality.json.
@@ -24,7 +35,8 @@ struct RemeshReport {
   double minimum_clearance = 0;
   QualitySummary gmsh, final;          ///< halo tets after Gmsh, and in the output
   long gmsh_tets = 0, halo_tets = 0, halo_points = 0;
-  std::string method;                  ///< "gmsh+cgal" or "gmsh" (and why)
+  std::string method;                  ///< the candidate kept (and why)
+  std::vector<RemeshCandidate> candidates;
   double seconds_gmsh = 0, seconds_cgal = 0, seconds_total = 0;
   long outer_points = 0, heart_points = 0, outer_tets = 0, heart_tets = 0;
 };

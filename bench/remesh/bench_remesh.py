@@ -142,7 +142,7 @@ if p.returncode == 0:
     rec.update(tets=len(ele), min_dihedral_deg=float(rc.dihedral_min(node, ele).min()),
                kept_boundary_points=bool(np.array_equal(node[:len(P)], P)))
 print(json.dumps(rec), flush=True)
-for name, extra in (("gmsh delaunay alone", ["--iterations", "0"]), ("gmsh hxt alone", ["--iterations", "0", "--algorithm", "hxt"]),
+for name, extra in (("gmsh delaunay alone", ["--iterations", "0", "--min-dihedral-goal", "0"]), ("gmsh hxt alone", ["--iterations", "0", "--algorithm", "hxt", "--min-dihedral-goal", "0"]),
                     ("ecgtwin (gmsh delaunay + cgal)", []), ("ecgtwin (gmsh hxt + cgal)", ["--algorithm", "hxt"])):
     p, dt, mem, err = timed([EXE, "remesh", "--halo", "h/halo.json", "--heart", f"hv{first}.vtu", "-o", "c.vtu", "--json", "c.json", "-q", *extra])
     rec = {"step": "compare", "tool": name, "exit": p.returncode, "seconds": dt, "peak_mib": mem}

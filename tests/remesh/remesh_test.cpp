@@ -123,7 +123,9 @@ TEST(Halo, SplitsTheModelAndEndsOnTheSphere) {
     }
   }
   for (long v = 0; v < p.outer.V.rows(); ++v)
-    if (p.outer_point_parent(v) >= 0) EXPECT_TRUE((p.outer.V.row(v).array() == c.model.V.row(p.outer_point_parent(v)).array()).all());
+    if (p.outer_point_parent(v) >= 0) {
+      EXPECT_TRUE((p.outer.V.row(v).array() == c.model.V.row(p.outer_point_parent(v)).array()).all());
+    }
   // The outer's inner boundary is exactly the sphere's triangles.
   const Boundary b = boundary_of(c.dir.outer, {12, 13});
   long inner = 0;
@@ -167,7 +169,9 @@ TEST(Remesh, ConformsExactlyByIds) {
   for (const auto& f : faces) users[{f.v[0], f.v[1], f.v[2]}].push_back(int(f.code / 4));
   for (const auto& [f, u] : users) {
     ASSERT_LE(u.size(), 2u);
-    if (u.size() == 1) EXPECT_LT(u[0], to + th) << "a halo face on the model boundary";
+    if (u.size() == 1) {
+      EXPECT_LT(u[0], to + th) << "a halo face on the model boundary";
+    }
   }
   auto check_interface = [&](const Tris& F, int offset) {
     for (long f = 0; f < F.rows(); ++f) {

@@ -93,7 +93,7 @@ def main():
     grid = json.load(open("el_grid.json"))
     assert len(grid["electrodes"]) == 32 and grid["grid"]["rows"] == 4
 
-    # Perturbations need every electrode within [0.2, 0.8]: a precordial layout.
+    # Perturbations moving every electrode in full need them within [0.2, 0.8]: a precordial layout.
     chest = {"units": "none", "electrodes": [e for e in el["electrodes"] if e["name"].startswith("V")]}
     json.dump(chest, open("chest.json", "w"))
     for threads in ("1", "2"):

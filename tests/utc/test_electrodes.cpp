@@ -149,7 +149,7 @@ TEST(Electrodes, StandardLayoutOnTheTorso) {
 TEST(Electrodes, StudyPerturbations) {
   Fixture f(true);
   const auto sites = standard_layout();
-  // Keep the limb electrodes inside the band for the ±20% SI moves.
+  // Keep the limb electrodes out: the chest electrodes stay inside the band for ±20% SI.
   std::vector<Site> chest(sites.begin() + 3, sites.end());
   ElectrodeOptions o;
   o.perturb = true;

@@ -11,60 +11,100 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <ctime>
 #include <limits>
+#include <memory>
 #include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace ecgtwin {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+/// An uninitialised array of n trivial values in 2 MiB-aligned memory, marked for
+/// transparent huge pages on Linux: the big per-tet arrays then cost a few hundred page
+/// faults instead of tens of thousands (which dominated the set-up's system time).
+template <class V>
+struct BigArray {
+  struct Free {
+    void operator()(V* p) const { std::free(p); }
+  };
+  std::unique_ptr<V[], Free> p;
+  explicit BigArray(std::size_t n) {
+    constexpr std::size_t align = std::size_t(2) << 20;
+    const std::size_t bytes = std::max<std::size_t>((n * sizeof(V) + align - 1) / align * align, align);
+    p.reset(static_cast<V*>(std::aligned_alloc(align, bytes)));
+    if (!p) throw std::bad_alloc();
+#if defined(MADV_HUGEPAGE)
+    madvise(p.get(), bytes, MADV_HUGEPAGE);
+#endif
+  }
+  V& operator[](std::size_t i) { return p[i]; }
+  const V& operator[](std::size_t i) const { return p[i]; }
+};
+
 /// Compressed rows: the items of row i are items[start[i] .. start[i+1]).
 struct Csr {
   std::vector<long> start;
-  std::vector<int> items;
+  BigArray<int> items{0};
 };
 
-bool active_tet(const TetMetrics& m, long t) { return !m.row(t).hasNaN(); }
-
+/// Node -> incident active tets; an item is 4·t + l with l the node's local index in t.
 Csr node_tets(const Tets& T, const TetMetrics& m, long nv) {
+  std::vector<unsigned char> active(T.rows());
+  tbb::parallel_for(tbb::blocked_range<long>(0, T.rows()), [&](const tbb::blocked_range<long>& r) {
+    for (long t = r.begin(); t < r.end(); ++t) active[t] = !m.row(t).hasNaN();
+  });
   Csr c;
   c.start.assign(nv + 1, 0);
   for (long t = 0; t < T.rows(); ++t)
-    if (active_tet(m, t))
+    if (active[t])
       for (int k = 0; k < 4; ++k) ++c.start[T(t, k) + 1];
   for (long i = 0; i < nv; ++i) c.start[i + 1] += c.start[i];
-  c.items.resize(c.start[nv]);
+  c.items = BigArray<int>(std::size_t(c.start[nv]));
   std::vector<long> fill(c.start.begin(), c.start.end() - 1);
   for (long t = 0; t < T.rows(); ++t)
-    if (active_tet(m, t))
-      for (int k = 0; k < 4; ++k) c.items[fill[T(t, k)]++] = int(t);
+    if (active[t])
+      for (int k = 0; k < 4; ++k) c.items[fill[T(t, k)]++] = int(4 * t + k);
   return c;
 }
 
-/// Unique neighbours of every node through active tets (two parallel passes: count, fill).
+/// Unique neighbours of every node through active tets (two parallel passes: count, fill;
+/// duplicates dropped with a per-thread stamp array, row order = first appearance).
 Csr node_neighbours(const Tets& T, const Csr& nt, long nv) {
   Csr c;
   c.start.assign(nv + 1, 0);
-  auto collect = [&](long i, std::vector<int>& row) {
-    row.clear();
-    for (long e = nt.start[i]; e < nt.start[i + 1]; ++e)
-      for (int k = 0; k < 4; ++k)
-        if (T(nt.items[e], k) != i) row.push_back(T(nt.items[e], k));
-    std::sort(row.begin(), row.end());
-    row.erase(std::unique(row.begin(), row.end()), row.end());
+  struct Buf {
+    std::vector<int> row, stamp;
   };
-  tbb::enumerable_thread_specific<std::vector<int>> buf;
+  auto collect = [&](long i, Buf& b) {
+    if (b.stamp.empty()) b.stamp.assign(nv, -1);
+    b.row.clear();
+    for (long e = nt.start[i]; e < nt.start[i + 1]; ++e) {
+      const int t = nt.items[e] >> 2;
+      for (int k = 0; k < 4; ++k) {
+        const int v = T(t, k);
+        if (v != i && b.stamp[v] != int(i)) b.stamp[v] = int(i), b.row.push_back(v);
+      }
+    }
+  };
+  tbb::enumerable_thread_specific<Buf> buf;
   tbb::parallel_for(tbb::blocked_range<long>(0, nv), [&](const tbb::blocked_range<long>& r) {
-    auto& row = buf.local();
-    for (long i = r.begin(); i < r.end(); ++i) collect(i, row), c.start[i + 1] = long(row.size());
+    auto& b = buf.local();
+    for (long i = r.begin(); i < r.end(); ++i) collect(i, b), c.start[i + 1] = long(b.row.size());
   });
   for (long i = 0; i < nv; ++i) c.start[i + 1] += c.start[i];
-  c.items.resize(c.start[nv]);
+  c.items = BigArray<int>(std::size_t(c.start[nv]));
+  for (auto& b : buf) std::fill(b.stamp.begin(), b.stamp.end(), -1);
   tbb::parallel_for(tbb::blocked_range<long>(0, nv), [&](const tbb::blocked_range<long>& r) {
-    auto& row = buf.local();
+    auto& b = buf.local();
     for (long i = r.begin(); i < r.end(); ++i)
-      collect(i, row), std::copy(row.begin(), row.end(), c.items.begin() + c.start[i]);
+      collect(i, b), std::copy(b.row.begin(), b.row.end(), &c.items[std::size_t(c.start[i])]);
   });
   return c;
 }
@@ -77,11 +117,8 @@ struct TetGram {
   std::array<float, 4> height; ///< metric distance of each vertex to its opposite face's plane, ms
 };
 
-/// Squared metric distance of local vertex l to the plane of its opposite face.
-double height2(const std::array<double, 6>& K, int l);
-
-std::vector<TetGram> tet_grams(const Points& V, const Tets& T, const TetMetrics& m) {
-  std::vector<TetGram> K(T.rows());
+BigArray<TetGram> tet_grams(const Points& V, const Tets& T, const TetMetrics& m) {
+  BigArray<TetGram> K(std::size_t(T.rows()));
   tbb::parallel_for(tbb::blocked_range<long>(0, T.rows()), [&](const tbb::blocked_range<long>& r) {
     for (long t = r.begin(); t < r.end(); ++t) {
       Eigen::Matrix3d M;
@@ -92,7 +129,12 @@ std::vector<TetGram> tet_grams(const Points& V, const Tets& T, const TetMetrics&
       K[t].k = {G(0, 0), G(0, 1), G(0, 2), G(1, 1), G(1, 2), G(2, 2)};
       // Lower bounds for pruning: shrunk a little so that float rounding never prunes a
       // face that could still lower a value.
-      for (int l = 0; l < 4; ++l) K[t].height[l] = float(0.999 * std::sqrt(std::max(height2(K[t].k, l), 0.0)));
+      // Squared metric height of vertex l above its face: 1 / |∇λ_l|²_D, with
+      // |∇λ_k|²_D = (G⁻¹)_kk for k = 1..3 and |∇λ_0|²_D = 1ᵀG⁻¹1.
+      const Eigen::Matrix3d Gi = G.inverse();
+      const double g2[4] = {Gi.sum(), Gi(0, 0), Gi(1, 1), Gi(2, 2)};
+      for (int l = 0; l < 4; ++l)
+        K[t].height[l] = g2[l] > 0 && std::isfinite(g2[l]) ? float(0.999 / std::sqrt(g2[l])) : 0.f;
     }
   });
   return K;
@@ -130,16 +172,6 @@ inline LocalGram local_gram(const std::array<double, 6>& K, int l) {
   const int a = others[l][0], b = others[l][1], c = others[l][2];
   auto P = [&](int j, int k) { return g4[l][l] - g4[l][k] - g4[j][l] + g4[j][k]; };
   return {P(a, a), P(b, b), P(c, c), P(a, b), P(a, c), P(b, c), a, b, c};
-}
-
-double height2(const std::array<double, 6>& K, int l) {
-  const LocalGram q = local_gram(K, l);
-  const double G11 = q.Paa - 2 * q.Pac + q.Pcc, G22 = q.Pbb - 2 * q.Pbc + q.Pcc;
-  const double G12 = q.Pab - q.Pac - q.Pbc + q.Pcc;
-  const double g1 = q.Pac - q.Pcc, g2 = q.Pbc - q.Pcc;
-  const double det = G11 * G22 - G12 * G12;
-  if (!(det > 0)) return 0;
-  return q.Pcc - (G22 * g1 * g1 - 2 * G12 * g1 * g2 + G11 * g2 * g2) / det;
 }
 
 /// The exact Hopf-Lax update of local vertex `l` of a tet from the opposite face (a, b, c):
@@ -220,6 +252,8 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
                      " initial times for " + std::to_string(nv) + " nodes");
   if (T.size() > 0 && (T.minCoeff() < 0 || T.maxCoeff() >= nv))
     throw UsageError("solve_eikonal: tet node id out of range");
+  if (T.rows() >= (1L << 29)) throw UsageError("solve_eikonal: more than 2^29 tets");
+  const std::clock_t c0 = std::clock();
   const Csr nt = node_tets(T, metrics, nv);
   const Csr nb = node_neighbours(T, nt, nv);
   const auto K = tet_grams(V, T, metrics);
@@ -235,6 +269,8 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
     if (u[i] < kInf) pending.push_back(int(i)), pending_flag[i] = 1;
 
   EikonalStats st;
+  const std::clock_t c1 = std::clock();
+  st.setup_cpu = double(c1 - c0) / CLOCKS_PER_SEC;
   const long max_rounds = o.max_rounds > 0 ? o.max_rounds : 20 * std::max(nv, 1L);
   std::vector<double> next;
   while (!pending.empty()) {
@@ -256,19 +292,15 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
         const int i = active[k];
         double best = u[i];
         for (long e = nt.start[i]; e < nt.start[i + 1]; ++e) {
-          const int t = nt.items[e];
-          int l = 0;
-          bool fresh = false;
-          double T4[4];
-          for (int q = 0; q < 4; ++q) {
-            const int v = T(t, q);
-            if (v == i) l = q;
-            else fresh |= changed[v] != 0;
-            T4[q] = u[v];
-          }
+          const int t = nt.items[e] >> 2, l = nt.items[e] & 3;
+          const int* tv = &T(t, 0);
+          unsigned char ch[4] = {changed[tv[0]], changed[tv[1]], changed[tv[2]], changed[tv[3]]};
+          ch[l] = 0;
+          const bool fresh = (ch[0] | ch[1] | ch[2] | ch[3]) != 0;
           // Only a tet with a vertex released this round can lower the value, and only
           // if its smallest time plus the height of the node above the face does.
           if (!fresh) continue;
+          double T4[4] = {u[tv[0]], u[tv[1]], u[tv[2]], u[tv[3]]};
           T4[l] = kInf;
           const double lower = std::min(std::min(T4[0], T4[1]), std::min(T4[2], T4[3]));
           if (lower + K[t].height[l] >= best) continue;
@@ -293,6 +325,7 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
     }
     st.changes += long(improved.size());
   }
+  st.solve_cpu = double(std::clock() - c1) / CLOCKS_PER_SEC;
   if (stats) *stats = st;
   return u;
 }

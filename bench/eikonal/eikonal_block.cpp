@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
     else if (k == "--ball") ball = std::stod(v);
     else if (k == "--threads") threads = std::stoi(v);
     else if (k == "--write") write = v;
+
   }
   std::unique_ptr<tbb::global_control> gc;
   if (threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
@@ -53,7 +54,7 @@ int main(int argc, char** argv) {
   const Eigen::VectorXd t = solve_eikonal(m.V, m.T, metrics, init, {}, &st);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json j;
-  j["units"] = {{"time", "ms"}, {"length", "mm"}, {"wall", "s"}, {"bands", "edge lengths"}};
+  j["units"] = {{"time", "ms"}, {"length", "mm"}, {"wall", "s"}, {"setup_cpu", "s"}, {"solve_cpu", "s"}, {"bands", "edge lengths"}};
   j["solver"] = "ecgtwin";
   j["nodes"] = m.V.rows();
   j["tets"] = m.T.rows();
@@ -61,6 +62,8 @@ int main(int argc, char** argv) {
   j["ball_edges"] = ball;
   j["threads"] = threads;
   j["wall"] = secs;
+  j["setup_cpu"] = st.setup_cpu;
+  j["solve_cpu"] = st.solve_cpu;
   j["rounds"] = st.rounds;
   j["updates_per_node"] = double(st.updates) / double(m.V.rows());
   j["max_exact"] = exact.maxCoeff();

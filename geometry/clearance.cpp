@@ -11,6 +11,7 @@
 #include <CGAL/Simple_cartesian.h>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
@@ -161,13 +162,26 @@ long ObstacleTree::size() const { return long(impl_->tris.size()); }
 Clearance ObstacleTree::query(const Points& V, const Tris& F) const {
   const std::vector<int> ids = used_vertices(V, F);
   if (ids.empty()) throw AlgorithmError("clearance: the heart surface is empty");
-  std::vector<double> d2(ids.size());
+  const auto first = impl_->tris.cbegin();
+  // Branch and bound. An upper bound ub of the minimum comes from exact queries at every
+  // 64th vertex; then only vertices whose closed ball of radius r = max(sqrt(ub), longest
+  // heart edge) meets an obstacle are queried exactly (a cheap, early-exit AABB test).
+  // Every vertex closer than r is thus exact, so the minimum is exact and the crossing
+  // test below (which needs vertices within their longest edge) sees true distances.
+  // Pruned vertices keep d2 = +inf. r is fixed before the parallel loop: deterministic.
+  double ub = std::numeric_limits<double>::infinity(), longest = 0;
+  for (size_t i = 0; i < ids.size(); i += 64)
+    ub = std::min(ub, impl_->tree.squared_distance(pt(V, ids[i])));
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) longest = std::max(longest, (V.row(F(f, k)) - V.row(F(f, (k + 1) % 3))).squaredNorm());
+  const double r2 = std::max(ub, longest);
+  std::vector<double> d2(ids.size(), std::numeric_limits<double>::infinity());
   std::vector<K::Point_3> closest(ids.size());
   std::vector<size_t> prim(ids.size());
-  const auto first = impl_->tris.cbegin();
   tbb::parallel_for(tbb::blocked_range<size_t>(0, ids.size(), 512), [&](const auto& r) {
     for (size_t i = r.begin(); i != r.end(); ++i) {
       const K::Point_3 p = pt(V, ids[i]);
+      if (!impl_->tree.do_intersect(K::Sphere_3(p, r2))) continue;
       const auto hit = impl_->tree.closest_point_and_primitive(p);
       closest[i] = hit.first;
       prim[i] = size_t(hit.second - first);

@@ -1,4 +1,5 @@
 // Transform of a 5M-tet heart (goal <= 1 s) and clearance queries (goal <= 0.5 s).
+// Wall and process CPU time (all threads) are reported: the machine is shared.
 // The heart is a 95³-cube Kuhn block (5.14M tets, 0.88M points) with fibres and sheets;
 // the halo is a sphere around it, the "torso" a box of torso tissue around the heart.
 #include "geometry/clearance.h"
@@ -60,7 +61,7 @@ void BM_TransformHeart5M(benchmark::State& state) {
   state.counters["tets"] = double(m.T.rows());
   state.counters["points"] = double(m.V.rows());
 }
-BENCHMARK(BM_TransformHeart5M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TransformHeart5M)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 void BM_HeartSurface5M(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(heart_surface(heart().mesh, default_tag_table()).rows());
@@ -75,7 +76,7 @@ void BM_ClearanceHalo5M(benchmark::State& state) {
   const Transform t = compose({parse_step(StepOp::translate, "rl=10")}, heart().axes);
   for (auto _ : state) benchmark::DoNotOptimize(check.measure(t.matrix).distance);
 }
-BENCHMARK(BM_ClearanceHalo5M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ClearanceHalo5M)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 void BM_ClearanceTorsoSurface5M(benchmark::State& state) {
   ClearanceOptions o;
@@ -84,7 +85,7 @@ void BM_ClearanceTorsoSurface5M(benchmark::State& state) {
   const Transform t = compose({parse_step(StepOp::translate, "rl=10")}, heart().axes);
   for (auto _ : state) benchmark::DoNotOptimize(check.measure(t.matrix).distance);
 }
-BENCHMARK(BM_ClearanceTorsoSurface5M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ClearanceTorsoSurface5M)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 } // namespace
 

@@ -7,6 +7,7 @@
 #include "geometry/make_block.h"
 #include "geometry/transform.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 using namespace ecgtwin;
@@ -95,4 +96,60 @@ TEST(Clearance, RotatedHeartAgainstHalo) {
   TetMesh r = m;
   transform_mesh(r, a.matrix());
   EXPECT_NEAR(halo_clearance(r.V, F, {{6, 6, 6}, 10}).distance, 10 - 2 * std::sqrt(3.0), 1e-12);
+}
+
+namespace {
+// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                    const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double den = 1 / (va + vb + vc);
+  return a + ab * vb * den + ac * vc * den;
+}
+} // namespace
+
+// The pruned (branch-and-bound) tree query equals brute force: every heart-surface vertex
+// against every obstacle triangle, for a heart rotated off the grid and moved obliquely.
+TEST(Clearance, PrunedQueryEqualsBruteForce) {
+  const TagTable tt = default_tag_table();
+  const TetMesh lm = box_model(true);
+  const SurfaceMesh obs = obstacle_surface(lm, tt);
+  const ObstacleTree tree(obs, tt);
+  const Tris F = heart_surface(lm, tt);
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.2, Eigen::Vector3d(1, 2, 3).normalized())).toRotationMatrix();
+  const Eigen::Vector3d c(6, 6, 6);
+  for (const Eigen::Vector3d& d : {Eigen::Vector3d(-0.8, 0.7, -0.4), Eigen::Vector3d(0.9, -1.1, 0.6)}) {
+    Points W = lm.V;
+    for (Eigen::Index v = 0; v < W.rows(); ++v) W.row(v) = (R * (lm.V.row(v).transpose() - c) + c + d).transpose();
+    double best = 1e300;
+    std::vector<char> used(size_t(W.rows()), 0);
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) used[size_t(F(f, k))] = 1;
+    for (Eigen::Index v = 0; v < W.rows(); ++v) {
+      if (!used[size_t(v)]) continue;
+      const Eigen::Vector3d p = W.row(v).transpose();
+      for (Eigen::Index f = 0; f < obs.F.rows(); ++f) {
+        const Eigen::Vector3d q = closest_on_triangle(p, obs.V.row(obs.F(f, 0)).transpose(),
+                                                      obs.V.row(obs.F(f, 1)).transpose(), obs.V.row(obs.F(f, 2)).transpose());
+        best = std::min(best, (p - q).norm());
+      }
+    }
+    const Clearance got = tree.query(W, F);
+    EXPECT_GT(best, 0.1);
+    EXPECT_NEAR(got.distance, best, 1e-12) << "shift " << d.transpose();
+  }
 }

@@ -283,8 +283,11 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
     // Active list: the neighbours of released nodes (a set, so independent of scheduling).
     std::vector<int> active = gather(long(released.size()), [&](long k, std::vector<int>& out) {
       const int c = released[k];
-      for (long e = nb.start[c]; e < nb.start[c + 1]; ++e)
-        if (marked[nb.items[e]].exchange(1, std::memory_order_relaxed) == 0) out.push_back(nb.items[e]);
+      for (long e = nb.start[c]; e < nb.start[c + 1]; ++e) {
+        auto& m = marked[nb.items[e]]; // plain load first: most neighbours are already marked
+        if (m.load(std::memory_order_relaxed) == 0 && m.exchange(1, std::memory_order_relaxed) == 0)
+          out.push_back(nb.items[e]);
+      }
     });
     next.resize(active.size());
     tbb::parallel_for(tbb::blocked_range<long>(0, long(active.size())), [&](const tbb::blocked_range<long>& r) {

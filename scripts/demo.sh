@@ -5,6 +5,8 @@
 # variation (the 14 variants, both scaling modes, combined Sobol variants), the six tissue
 # removals and every electrode perturbation, then the figures and the HTML report, whose
 # path it prints last. Outputs go to demo-out/ (or $1). docs/pipeline.md says more.
+# The halo cannot hold the study's ±30 mm moves in the small torso: the demo then runs the
+# study on the small preset with the heart scaled by 0.7 (see below) and says so.
 # UNREACHED=fill: the generated small anatomy has a few endocardial nodes (4-13) that no
 # stimulus reaches; they take the time of the nearest reached node (fill_unreached.py).
 # Environment: ECGTWIN_EXE (binary), ECGTWIN_SHARED (shared data, default ../shared),
@@ -23,20 +25,34 @@ if [[ ! -s "$out/small.vtu" ]]; then
   echo "+ ecgtwin anatomy --preset small -o $out/small.vtu" >&2
   "$e" anatomy --preset small -o "$out/small.vtu" -q
 fi
-t_anatomy=$((SECONDS - start))
-# The anatomical variation needs `halo` to accept the model; otherwise it is left out, saying why.
-anatomy=auto
+# The anatomical variation needs `halo` to accept the model. The study's ball (±30 mm,
+# ±10°, ±10 %) does not fit the small torso: then the demo uses the small preset with the
+# heart scaled by 0.7 and a halo for small moves (cohort drops the variants beyond its
+# clearance), and says so; DEMO_HALO_FLAGS overrides those flags.
+model="$out/small.vtu"; anatomy=auto; halo_flags="${DEMO_HALO_FLAGS:-}"
+halo_ok() { "$e" halo "$1" $2 -o "$out/halo-check" -q 2>&1; local rc=$?; rm -rf "$out/halo-check"; return $rc; }
 if "$e" --help | grep -Eq '^ +halo '; then
-  if ! msg=$("$e" halo "$out/small.vtu" ${DEMO_HALO_FLAGS:-} -o "$out/halo-check" -q 2>&1); then
-    echo "demo: anatomical variation left out, halo refuses the model: $msg" >&2; anatomy=skip
+  if ! msg=$(halo_ok "$model" "$halo_flags"); then
+    echo "demo: halo refuses the small model ($msg)" >&2
+    halo_flags="${DEMO_HALO_FLAGS:---max-translation 3 --max-rotation 5 --max-scale 1.05}"
+    model="$out/small_heart07.vtu"
+    [[ -s "$model" ]] || "$e" anatomy --preset small --heart-scale 0.7 -o "$model" -q
+    if msg=$(halo_ok "$model" "$halo_flags"); then
+      echo "demo: the study runs on the small preset with the heart scaled by 0.7, halo flags: $halo_flags" >&2
+    else
+      echo "demo: anatomical variation left out, halo refuses the model: $msg" >&2
+      model="$out/small.vtu"; anatomy=skip
+    fi
   fi
-  rm -rf "$out/halo-check"
+else
+  anatomy=skip
 fi
+t_anatomy=$((SECONDS - start))
 # shellcheck disable=SC2086
-make -f "$root/pipelines/study.mk" -j "${DEMO_JOBS:-2}" MODEL="$out/small.vtu" OUT="$out/study" \
-     ECGTWIN="$e" SHARED="$shared" UNREACHED=fill ANATOMY=$anatomy HALO_FLAGS="${DEMO_HALO_FLAGS:-}" ${DEMO_MAKEFLAGS:-} >"$out/study.log" 2>&1 || {
+make -f "$root/pipelines/study.mk" -j "${DEMO_JOBS:-2}" MODEL="$model" OUT="$out/study" \
+     ECGTWIN="$e" SHARED="$shared" UNREACHED=fill ANATOMY=$anatomy HALO_FLAGS="$halo_flags" ${DEMO_MAKEFLAGS:-} >"$out/study.log" 2>&1 || {
   tail -n 30 "$out/study.log" >&2; echo "demo: the study failed, log in $out/study.log" >&2; exit 1; }
 t_total=$((SECONDS - start))
 grep '^study:' "$out/study.log" | grep -v 'study: report' >&2 || true
-echo "demo: anatomy ${t_anatomy} s, study $((t_total - t_anatomy)) s, total ${t_total} s (log $out/study.log)"
+echo "demo: model $model; anatomy ${t_anatomy} s, study $((t_total - t_anatomy)) s, total ${t_total} s (log $out/study.log)"
 echo "demo: report $out/study/report/report.html"

@@ -140,20 +140,19 @@ BigArray<TetGram> tet_grams(const Points& V, const Tets& T, const TetMetrics& m)
   return K;
 }
 
-/// Minimum over the edge p = x_k + μ (x_j − x_k), μ ∈ [0, 1], of T(p) + |x − p|_M, given
-/// Pjj = y_jᵀMy_j, Pjk, Pkk with y = x − x_node (convex in μ: interior stationary point
-/// or an end point).
-inline double edge_update(double Tj, double Tk, double Pjj, double Pjk, double Pkk) {
-  double best = std::min(Tj + std::sqrt(Pjj), Tk + std::sqrt(Pkk));
+/// Interior stationary point of T(p) + |x − p|_M over the edge p = x_k + μ (x_j − x_k),
+/// μ ∈ (0, 1), given Pjj = y_jᵀMy_j, Pjk, Pkk with y = x − x_node; +inf when there is
+/// none (the function is convex in μ: then the minimum is at an end point, a vertex
+/// candidate Tj + sqrt(Pjj) or Tk + sqrt(Pkk) that the caller takes separately).
+inline double edge_interior(double Tj, double Tk, double Pjj, double Pjk, double Pkk) {
   const double G = Pjj - 2 * Pjk + Pkk, g = Pjk - Pkk, dT = Tj - Tk;
-  if (!(G > 0)) return best;
+  if (!(G > 0)) return kInf;
   const double s = 1 - dT * dT / G;
-  if (!(s > 0)) return best;
+  if (!(s > 0)) return kInf;
   const double h = std::max(Pkk - g * g / G, 0.0);
   const double n = std::sqrt(h / s);
   const double mu = (-g - n * dT) / G;
-  if (mu > 0 && mu < 1) best = std::min(best, Tk + mu * dT + n);
-  return best;
+  return mu > 0 && mu < 1 ? Tk + mu * dT + n : kInf;
 }
 
 struct LocalGram {
@@ -204,13 +203,14 @@ double tet_update(const std::array<double, 6>& K, int l, const double* T4) {
     }
   }
   // The minimum lies on the boundary of the finite part of the face.
+  // Vertex candidates once each, then the edges' interior stationary points.
   double best = kInf;
-  if (fa && fb) best = std::min(best, edge_update(Ta, Tb, Paa, Pab, Pbb));
-  if (fa && fc) best = std::min(best, edge_update(Ta, Tc, Paa, Pac, Pcc));
-  if (fb && fc) best = std::min(best, edge_update(Tb, Tc, Pbb, Pbc, Pcc));
   if (fa) best = std::min(best, Ta + std::sqrt(Paa));
   if (fb) best = std::min(best, Tb + std::sqrt(Pbb));
   if (fc) best = std::min(best, Tc + std::sqrt(Pcc));
+  if (fa && fb) best = std::min(best, edge_interior(Ta, Tb, Paa, Pab, Pbb));
+  if (fa && fc) best = std::min(best, edge_interior(Ta, Tc, Paa, Pac, Pcc));
+  if (fb && fc) best = std::min(best, edge_interior(Tb, Tc, Pbb, Pbc, Pcc));
   return best;
 }
 

@@ -1,6 +1,7 @@
 #include "anatomy/generate_anatomy.h"
 
 #include "anatomy/fibres.h"
+#include "anatomy/heart_surface.h"
 #include "anatomy/improve_slivers.h"
 #include "anatomy/mesh_labelled_domain.h"
 #include "anatomy/mesh_statistics.h"
@@ -14,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <map>
+#include <optional>
 
 namespace ecgtwin::anatomy {
 namespace {
@@ -127,7 +129,7 @@ nlohmann::json dims_json(const TorsoDims& d) {
 
 AnatomyPreset preset_by_name(const std::string& name) {
   if (name == "micro") return {"micro", 8, 70, 20, 6, 70, false, false};
-  if (name == "tiny") return {"tiny", 5.5, 60, 15, 3, 60, true, false, 1.0};
+  if (name == "tiny") return {"tiny", 5.5, 60, 15, 3, 60, true, false, 1.0, 3.5};
   if (name == "small") return {"small", 2.2, 12, 40, 1.5, 5, true, true};
   if (name == "paper") return {"paper", 0.95, 2.7, 40, 0.5, 2.7, true, true};
   throw UsageError("unknown preset '" + name + "' (use tiny, small or paper; micro for tests)");
@@ -135,24 +137,36 @@ AnatomyPreset preset_by_name(const std::string& name) {
 
 Anatomy generate_anatomy(const AnatomyOptions& o) {
   const TorsoDims& d = o.dims;
-  const AnatomyPreset& pr = o.preset;
-  check_heart_fits(d, 1.5);
+  AnatomyPreset pr = o.preset;
+  if (!o.heart_surface.empty() && pr.surface_heart_size > 0) pr.heart_size = pr.surface_heart_size;
+  std::optional<PlacedHeart> real;
+  HeartLabel heart; // empty: the analytic heart
+  if (!o.heart_surface.empty()) {
+    say(o, "reading and placing the heart surface " + o.heart_surface);
+    real = place_heart_surface(o.heart_surface, d);
+    heart = [&r = *real](const Eigen::Vector3d& x) { return heart_surface_label(r, x); };
+    check_heart_fits(d, 1.5, heart, real->lo, real->hi, o.heart_surface);
+  } else {
+    check_heart_fits(d, 1.5);
+  }
   const HeartFrame hf = heart_frame(d);
 
   LabelledMeshingOptions mo;
   mo.lo = -Eigen::Vector3d(d.a + 2, d.b + 2, d.c + 2);
   mo.hi = -mo.lo;
   mo.size = [&](const Eigen::Vector3d& x) {
-    const double r = heart_distance(d, x);
+    const double r = real ? heart_surface_distance(*real, x) : heart_distance(d, x);
     double s = pr.heart_size + (pr.torso_size - pr.heart_size) * std::clamp(r / pr.ramp, 0.0, 1.0);
-    if (pr.blood_growth > 0 && r < 0)
-      s = std::min(2 * pr.heart_size, pr.heart_size + pr.blood_growth * std::max(0.0, blood_depth(d, x) - pr.heart_size));
+    if (pr.blood_growth > 0 && r < 0) {
+      const double depth = real ? (heart_surface_label(*real, x) >= 2 ? -r : 0.0) : blood_depth(d, x);
+      s = std::min(2 * pr.heart_size, pr.heart_size + pr.blood_growth * std::max(0.0, depth - pr.heart_size));
+    }
     return pr.conforming_bone && near_bone(d, x, 4.0) ? std::min(s, pr.bone_size) : s;
   };
   mo.facet_distance = pr.facet_distance;
   mo.seed = static_cast<unsigned int>(o.seed);
   auto label = [&](const Eigen::Vector3d& x) {
-    const int t = label_at(d, x, pr.conforming_bone);
+    const int t = real ? label_at(d, x, pr.conforming_bone, heart) : label_at(d, x, pr.conforming_bone);
     return (!pr.conforming_fat && (t == kFat || t == kSkin)) ? kTorso : (t == kSkin ? kFat : t);
   };
   say(o, "meshing the labelled domain with CGAL Mesh_3 (preset " + pr.name + ")");
@@ -215,12 +229,15 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
   }
   rule_based_fibres(m, wall, phi, hf.l);
 
-  out.stimuli = stimuli_json(d, m, wall_node, o.site_radius);
+  std::vector<Site> sites = fascicle_sites(d);
+  if (real) // the analytic sites moved onto the nearest point of the real endocardium
+    for (Site& st : sites) st.centre = nearest_endocardium(*real, st.name.rfind("rv", 0) == 0, st.centre);
+  out.stimuli = stimuli_json(d, m, wall_node, o.site_radius, sites);
   out.landmarks = landmarks_json(d, m, skin_node);
 
   // Sidecar: what was made, and how well it matches the documented dimensions.
   const MeshStatistics st = mesh_statistics(m);
-  const auto expected = analytic_volumes(d, 1.5);
+  const auto expected = real ? analytic_volumes(d, 1.5, heart) : analytic_volumes(d, 1.5);
   const TagTable tt = default_tag_table();
   auto measured = [&](std::initializer_list<int> tags) {
     double s = 0;
@@ -287,7 +304,7 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
       {"dims", dims_json(d)},
       {"heart", {{"long_axis", xyz(hf.l)}, {"long_axis_meaning", "base -> apex (unit)"},
                  {"rv_direction", xyz(hf.p)}, {"base_centre", xyz(hf.origin)},
-                 {"apex", xyz(hf.origin + d.heart_scale * d.lv_epi_l * hf.l)},
+                 {"apex", xyz(real ? real->apex : Eigen::Vector3d(hf.origin + d.heart_scale * d.lv_epi_l * hf.l))},
                  {"lv_blood_centroid", xyz(lvc / std::max(lvv, 1e-30))},
                  {"rv_blood_centroid", xyz(rvc / std::max(rvv, 1e-30))}}},
       {"counts", {{"nodes", nv}, {"tets", nt}}},
@@ -302,6 +319,16 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
       {"fibres", {{"helix_endo_deg", 60}, {"helix_epi_deg", -60}, {"endo_fraction", o.endo_fraction},
                   {"on_tags", {kMyo, kEndo}}, {"elsewhere", "zero vectors"}}},
   };
+  if (real) {
+    nlohmann::json rot = nlohmann::json::array();
+    for (int i = 0; i < 3; ++i) rot.push_back(xyz(real->rotation.row(i).transpose()));
+    out.sidecar["heart_surface"] = {
+        {"file", o.heart_surface}, {"heart_size", pr.heart_size}, {"rotation", rot}, {"offset", xyz(real->offset)}, {"scale", real->scale},
+        {"placement", "x_torso = offset + scale * rotation * x_file; LV base rim centre at base_centre - base * l"},
+        {"enclosed_ml", {{"wall", real->wall_ml}, {"lv_blood", real->lv_ml}, {"rv_blood", real->rv_ml}}},
+        {"rim_vertices", {{"lv", real->rim_lv}, {"rv", real->rim_rv}}},
+        {"note", "dims.lv and dims.rv describe the analytic heart, which is not used"}};
+  }
   return out;
 }
 

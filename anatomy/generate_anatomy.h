@@ -24,6 +24,7 @@ struct AnatomyPreset {
   bool conforming_fat = true;  ///< fat layer meshed as a subdomain (else tagged by tet centroid)
   bool conforming_bone = true; ///< bones meshed as subdomains (else tagged by tet centroid)
   double blood_growth = 0;     ///< size growth per mm of depth beyond heart_size inside the blood pools (cap 2x)
+  double surface_heart_size = 0; ///< heart_size with --heart-surface (thinner real walls); 0 = heart_size
 };
 
 /// "micro" (tests only), "tiny", "small", "paper"; throws UsageError otherwise.
@@ -35,6 +36,8 @@ struct AnatomyOptions {
   unsigned long long seed = 0;     ///< seeds CGAL's random generators
   double endo_fraction = 0.1;      ///< endocardial layer: phi below this (plus face-adjacent)
   double site_radius = 5;          ///< mm, radius of each stimulus site
+  /// A real biventricular surface (heart_surface.h) replacing the analytic heart; "" = analytic.
+  std::string heart_surface;
   std::function<void(const std::string&)> progress; ///< optional log lines
 };
 
@@ -45,7 +48,8 @@ struct Anatomy {
   nlohmann::json landmarks;  ///< landmarks.json
 };
 
-/// Throws AlgorithmError if the heart does not fit in the torso (names the point).
+/// Throws AlgorithmError if the heart does not fit in the torso (names the point), and
+/// FormatError/IoError for a bad heart surface (names the file).
 Anatomy generate_anatomy(const AnatomyOptions& options);
 
 /// Writes mesh_path (any volume format of write_mesh) and, beside it with the same

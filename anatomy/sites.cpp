@@ -55,9 +55,14 @@ std::vector<Site> fascicle_sites(const TorsoDims& d) {
 
 nlohmann::json stimuli_json(const TorsoDims& d, const TetMesh& m,
                             const std::vector<bool>& wall_node, double radius) {
+  return stimuli_json(d, m, wall_node, radius, fascicle_sites(d));
+}
+
+nlohmann::json stimuli_json(const TorsoDims& d, const TetMesh& m, const std::vector<bool>& wall_node,
+                            double radius, const std::vector<Site>& given) {
   nlohmann::json sites = nlohmann::json::array();
   const double rad = radius * d.heart_scale;
-  for (const Site& s : fascicle_sites(d)) {
+  for (const Site& s : given) {
     std::vector<int> nodes;
     for (Eigen::Index v = 0; v < m.V.rows(); ++v)
       if (wall_node[static_cast<size_t>(v)] && (m.V.row(v).transpose() - s.centre).norm() <= rad)

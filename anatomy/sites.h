@@ -22,6 +22,9 @@ std::vector<Site> fascicle_sites(const TorsoDims& d);
 /// the `wall_node` ids within `radius` of the centre, or the nearest one if none is.
 nlohmann::json stimuli_json(const TorsoDims& d, const TetMesh& mesh,
                             const std::vector<bool>& wall_node, double radius);
+/// The same for given sites (e.g. moved onto a real endocardium).
+nlohmann::json stimuli_json(const TorsoDims& d, const TetMesh& mesh, const std::vector<bool>& wall_node,
+                            double radius, const std::vector<Site>& sites);
 
 /// landmarks.json: electrode targets R, L, F, V1..V6 on the analytic skin (mm) with the
 /// nearest `skin_node`, and the torso SI axis ends.

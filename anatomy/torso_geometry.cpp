@@ -178,6 +178,35 @@ void check_heart_fits(const TorsoDims& d, double h) {
   });
 }
 
+int label_at(const TorsoDims& d, const Eigen::Vector3d& x, bool bone, const HeartLabel& heart) {
+  const int outer = non_heart_label(d, x, bone);
+  if (outer == 0 || outer == kSkin || outer == kFat) return outer;
+  const int h = heart(x);
+  return h != 0 ? h : outer;
+}
+
+std::map<int, double> analytic_volumes(const TorsoDims& d, double h, const HeartLabel& heart) {
+  std::map<int, double> vol;
+  const Eigen::Vector3d ext(d.a, d.b, d.c);
+  for_grid(-ext, ext, h, [&](const Eigen::Vector3d& x) {
+    if (const int t = label_at(d, x, true, heart)) vol[t] += h * h * h;
+  });
+  return vol;
+}
+
+void check_heart_fits(const TorsoDims& d, double h, const HeartLabel& heart, const Eigen::Vector3d& lo,
+                      const Eigen::Vector3d& hi, const std::string& what) {
+  static const char* names[] = {"outside the torso", "", "", "", "", "", "", "", "", "bone", "fat", "skin"};
+  for_grid(lo, hi, h, [&](const Eigen::Vector3d& x) {
+    const int t = non_heart_label(d, x);
+    if (!(t == 0 || t == kSkin || t == kFat || t == kBone) || heart(x) == 0) return;
+    std::ostringstream os;
+    os << "the heart of " << what << " does not fit in the torso: it reaches " << names[t] << " at ("
+       << x.x() << ", " << x.y() << ", " << x.z() << ") mm (heart scale " << d.heart_scale << ")";
+    throw AlgorithmError(os.str());
+  });
+}
+
 Eigen::Vector3d skin_point(const TorsoDims& d, double azimuth_rad, double z) {
   const double cs = std::cos(azimuth_rad), sn = std::sin(azimuth_rad);
   const double rest = 1.0 - std::pow(z / d.c, kTorsoPower);

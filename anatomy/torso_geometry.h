@@ -5,6 +5,7 @@
 /// l = long axis base→apex) and placed by `heart_origin` and the axis directions.
 #include <Eigen/Core>
 
+#include <functional>
 #include <map>
 #include <string>
 
@@ -69,6 +70,18 @@ std::map<int, double> analytic_volumes(const TorsoDims& d, double h);
 /// Throws AlgorithmError naming a point if the heart overlaps bone, fat, skin or the
 /// outside (it would not fit in the torso); checked on a grid of `h` mm.
 void check_heart_fits(const TorsoDims& d, double h);
+
+/// A heart given by a label function instead of the analytic one: 1 wall, 2 LV blood,
+/// 3 RV blood, 0 outside the heart (heart_surface.h).
+using HeartLabel = std::function<int(const Eigen::Vector3d&)>;
+/// label_at with `heart` in place of the analytic heart.
+int label_at(const TorsoDims& d, const Eigen::Vector3d& x, bool bone, const HeartLabel& heart);
+/// analytic_volumes with `heart` in place of the analytic heart (the heart bounded by
+/// [lo, hi] is sampled on the same grid as the rest).
+std::map<int, double> analytic_volumes(const TorsoDims& d, double h, const HeartLabel& heart);
+/// check_heart_fits for `heart` (inside the box [lo, hi]); the message names `what`.
+void check_heart_fits(const TorsoDims& d, double h, const HeartLabel& heart, const Eigen::Vector3d& lo,
+                      const Eigen::Vector3d& hi, const std::string& what);
 
 /// Point on the outer skin surface seen from the SI axis at height z in direction
 /// (cos, sin) of angle `azimuth_rad` in the x–y plane (0 = +x, pi/2 = anterior).

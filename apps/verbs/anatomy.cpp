@@ -19,19 +19,18 @@ void verb_anatomy(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--heart-scale", *scale, "Scale the heart about its base centre (1 = adult default)")
       ->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--heart-surface", *heart_surface, "Build the heart from a real surface (not implemented yet)");
+  sub->add_option("--heart-surface", *heart_surface, "Build the heart from a real biventricular surface (.vtp etc., mm; point data 'class': 1 base, 2 epicardium, 3 LV, 4 RV endocardium)");
   add_output(sub, *c, "Output mesh (.vtu); sidecars <prefix>.json, <prefix>_stimuli.json, <prefix>_landmarks.json");
   add_seed(sub, *c);
   add_threads(sub, *c);
   add_quiet(sub, *c);
   sub->callback([c, preset, scale, heart_surface] {
-    if (!heart_surface->empty())
-      throw UsageError("--heart-surface is not implemented yet (use the analytic heart)");
     const auto limit = apply_threads(*c);
     anatomy::AnatomyOptions o;
     o.preset = anatomy::preset_by_name(*preset);
     o.dims.heart_scale = *scale;
     o.seed = c->seed;
+    o.heart_surface = *heart_surface;
     o.progress = [c](const std::string& s) { log(*c, "anatomy", s); };
     const auto t0 = std::chrono::steady_clock::now();
     const anatomy::Anatomy a = anatomy::generate_anatomy(o);

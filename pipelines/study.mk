@@ -112,8 +112,10 @@ conductivity: $(C_LFS) $(C)/metrics.csv
 
 # ---- electrode placement: every perturbation of the electrodes ----
 # STEPS per direction: +-20% SI and +-10% circumferential in STEPS steps, V1-V4 up by 10%.
-# With the standard layout R, L, F leave the torso band under +-20% SI (docs/coords.md),
-# so by default only the precordial electrodes move; PERTURB_ONLY= moves all nine.
+# By default only the precordial electrodes move, so that each precordial lead changes only
+# through its own electrode (the findings attribute lead Vi to electrode Vi). PERTURB_ONLY=
+# moves all nine; R, L and F then leave the torso band under +-20% SI and are placed at the
+# band's end with a warning (docs/coords.md).
 STEPS ?= 2
 PERTURB_ONLY ?= V1,V2,V3,V4,V5,V6
 fmt_ids = $(shell awk 'BEGIN{for(k=1;k<=$(1);k++){d=$(2)*k/$(1); printf "$(3)+%.3f ", d; if ("$(4)"=="") printf "$(3)-%.3f ", d}}')

@@ -173,6 +173,19 @@ PlacedHeart place_heart_surface(const std::string& path, const TorsoDims& d, con
     if (vclass[size_t(v)] == o.epicardium && x.dot(h.frame.l) > far) { far = x.dot(h.frame.l); h.apex = x; }
   }
 
+  std::map<std::pair<int, int>, int> uses; // undirected edge -> faces
+  for (const auto& t : tris)
+    for (int k = 0; k < 3; ++k) ++uses[std::minmax(t[size_t(k)], t[size_t((k + 1) % 3)])];
+  long border = 0, nonmanifold = 0;
+  for (const auto& [e, n] : uses) {
+    border += n == 1;
+    nonmanifold += n > 2;
+  }
+  if (border > 0)
+    throw FormatError(path, "the heart surface is not closed: " + std::to_string(border) + " border edges");
+  if (nonmanifold > 0)
+    throw FormatError(path, "the heart surface is not a 2-manifold: " + std::to_string(nonmanifold) +
+                                " edges shared by more than two faces");
   auto impl = std::make_shared<PlacedHeartImpl>();
   impl->wall = to_mesh(path, "surface", pts, tris);
   if (!CGAL::is_closed(impl->wall)) throw FormatError(path, "the heart surface is not closed (it has border edges)");

@@ -7,3 +7,5 @@ ecgtwin_add_cli_test(NAME anatomy_unknown_preset ARGS anatomy --preset huge -o m
 ecgtwin_add_cli_test(NAME anatomy_heart_too_big ARGS anatomy --preset micro --heart-scale 2.5 -o m.vtu
   EXIT 1 STDERR_REGEX "heart does not fit in the torso" ABSENT m.vtu m.json)
 ecgtwin_add_cli_test(NAME anatomy_no_output ARGS anatomy --preset micro EXIT 2)
+# --heart-surface with the real Cobiveco heart (skips without ../shared/data) and bad surfaces.
+ecgtwin_add_python_test(NAME anatomy_real_heart SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/real_heart.py)

@@ -17,4 +17,4 @@ file(CONFIGURE OUTPUT "${generated}" CONTENT
 add_executable(ecgtwin main.cpp common.cpp ${verb_sources})
 target_include_directories(ecgtwin PRIVATE "${CMAKE_CURRENT_BINARY_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(ecgtwin PRIVATE CLI11::CLI11 ecgtwin::geometry ecgtwin::remesh
-  ecgtwin::anatomy ecgtwin::coords ecgtwin::forward ecgtwin::analysis)
+  ecgtwin::anatomy ecgtwin::coords ecgtwin::forward ecgtwin::analysis ${CMAKE_DL_LIBS})

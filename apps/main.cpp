@@ -4,10 +4,25 @@
 #include "verbs_generated.h"
 
 #include <CLI/CLI.hpp>
+#include <dlfcn.h>
 #include <iostream>
 #include <new>
 
+namespace {
+// CHOLMOD's supernodal factorisation calls BLAS; a multi-threaded OpenBLAS splits its
+// sums differently with the thread count (lead weights moved by ~6e-16), which breaks
+// "same output at any --threads". BLAS therefore always runs on one thread; our own
+// parallelism (TBB) is deterministic. Looked up at run time, because libblas.so.3 may be
+// another implementation (reference BLAS is single-threaded anyway).
+void pin_blas_to_one_thread() {
+  using SetThreads = void (*)(int);
+  if (auto* set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+    set(1);
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  pin_blas_to_one_thread();
   CLI::App app{"ecgtwin: heart-torso anatomy cohorts and their 12-lead ECGs"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "ecgtwin 0.1.0");

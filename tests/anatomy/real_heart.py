@@ -1,7 +1,7 @@
 """`ecgtwin anatomy --heart-surface` with the real biventricular surface of
 $ECGTWIN_SHARED/data/meshes/cobiveco-geo1/heart.vtp (skipped, exit 77, when absent).
 Checks, independently of the C++ code (numpy + VTK): tissue tags present, every tet
-positively oriented, min dihedral >= 10 deg, heart wall volume within 10% of the volume
+positively oriented, min dihedral >= 10 deg, unit wall fibres orthogonal to the sheets, heart wall volume within 10% of the volume
 enclosed by the input surface (divergence theorem; a rigid placement keeps volumes), the
 file's base-plane normal mapped onto the sidecar's long axis and its LV->RV direction onto
 rv_direction, the meshed heart spanning from the analytic base plane to the apex; then bad
@@ -75,6 +75,13 @@ tag = vtk_to_numpy(cd.GetArray(tag_name)).astype(int)
 for t, name in ((1, "myocardium"), (2, "lv_blood"), (3, "rv_blood"), (14, "endocardium"), (7, "lungs"), (12, "torso")):
     if not (tag == t).any():
         fail(f"no {name} ({t}) tets")
+wall_t = (tag == 1) | (tag == 14)
+fib = vtk_to_numpy(cd.GetArray("fibre"))[wall_t]
+sh = vtk_to_numpy(cd.GetArray("sheet"))[wall_t]
+fn, dot = np.linalg.norm(fib, axis=1), np.abs(np.einsum("ij,ij->i", fib, sh))
+print(f"wall fibres: |f| in [{fn.min():.6f}, {fn.max():.6f}], max |f.s| {dot.max():.2e}")
+if np.abs(fn - 1).max() > 1e-5 or dot.max() > 1e-5:
+    fail("wall fibres are not unit vectors orthogonal to the sheets")
 X = V[T]
 vol = np.einsum("ij,ij->i", X[:, 1] - X[:, 0], np.cross(X[:, 2] - X[:, 0], X[:, 3] - X[:, 0])) / 6
 if vol.min() <= 0:

@@ -36,7 +36,7 @@ struct PlacedHeart {
 /// the surface is not a closed 2-manifold, self-intersects, or a cavity's endocardium is
 /// not a disc (one rim). The base rim of each endocardium is closed by CGAL's
 /// triangulate_hole. Frame of the file: l = normal of the least-squares base plane, towards
-/// the apex; p = (RV − LV cavity centroid) ⟂ l. It is mapped onto heart_frame(d) with the
+/// the apex; p = (RV − LV endocardium point centroid) ⟂ l. It is mapped onto heart_frame(d) with the
 /// LV rim centroid at origin − base·heart_scale·l (the analytic base plane).
 PlacedHeart place_heart_surface(const std::string& path, const TorsoDims& d,
                                 const HeartSurfaceOptions& options = {});

@@ -1,7 +1,8 @@
 """`ecgtwin anatomy --heart-surface` with the real biventricular surface of
 $ECGTWIN_SHARED/data/meshes/cobiveco-geo1/heart.vtp (skipped, exit 77, when absent).
 Checks, independently of the C++ code (numpy + VTK): tissue tags present, every tet
-positively oriented, min dihedral >= 10 deg, unit wall fibres orthogonal to the sheets, heart wall volume within 10% of the volume
+positively oriented, min dihedral >= 10 deg, unit wall fibres orthogonal to the sheets, helix angle
+within 10 deg of the rule at endo/mid/epi, heart wall volume within 10% of the volume
 enclosed by the input surface (divergence theorem; a rigid placement keeps volumes), the
 file's base-plane normal mapped onto the sidecar's long axis and its LV->RV direction onto
 rv_direction, the meshed heart spanning from the analytic base plane to the apex; then bad
@@ -95,6 +96,30 @@ dih = np.array([np.degrees(np.pi - np.arccos(np.clip(np.einsum("ij,ij->i", N[i],
 print(f"tets {len(T)}, min dihedral {dih.min():.2f} deg")
 if dih.min() < 10:
     fail(f"min dihedral {dih.min():.2f} < 10 deg")
+
+# Helix angle against the rule 60 - 120 phi (mean per endo/mid/epi bin, within 10 deg), in a
+# frame rebuilt here: t = P1 gradient of `transmural`, l = -long axis projected, c = l x t.
+phi = vtk_to_numpy(g.GetPointData().GetArray("transmural")).astype(float)
+la = np.array(side["heart"]["long_axis"])
+Xw = V[T[wall_t]]
+E = np.stack([Xw[:, k] - Xw[:, 0] for k in (1, 2, 3)], axis=1)       # rows: edges
+dphi = phi[T[wall_t]][:, 1:] - phi[T[wall_t]][:, :1]
+grad = np.linalg.solve(E, dphi[:, :, None])[:, :, 0]
+ok = np.linalg.norm(grad, axis=1) > 1e-9
+tr = grad[ok] / np.linalg.norm(grad[ok], axis=1)[:, None]
+lv = -la + (tr @ la)[:, None] * tr
+lv /= np.linalg.norm(lv, axis=1)[:, None]
+cv = np.cross(lv, tr)
+alpha = np.degrees(np.arctan2(np.einsum("ij,ij->i", fib[ok], lv), np.einsum("ij,ij->i", fib[ok], cv)))
+alpha = np.where(alpha > 90, alpha - 180, np.where(alpha <= -90, alpha + 180, alpha))
+pt = phi[T[wall_t]][ok].mean(1)
+for name, sel in (("endo", pt < 0.25), ("mid", (pt > 0.4) & (pt < 0.6)), ("epi", pt > 0.75)):
+    if sel.sum() <= 10:
+        fail(f"fewer than 10 {name} tets")
+    rule = 60 - 120 * pt[sel].mean()
+    print(f"helix {name}: {alpha[sel].mean():.1f} deg (rule {rule:.1f}, {sel.sum()} tets)")
+    if abs(alpha[sel].mean() - rule) > 10:
+        fail(f"{name} helix angle {alpha[sel].mean():.1f} not within 10 deg of {rule:.1f}")
 
 # Heart wall volume against the input surface's enclosed volume (divergence theorem).
 A = P[F]

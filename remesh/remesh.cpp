@@ -117,6 +117,13 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
     cand.seconds = since(t);
     r.candidates.push_back(cand);
   }
+  if (best_min < o.min_dihedral) {
+    std::string tried;
+    for (const auto& c : r.candidates) tried += (tried.empty() ? "" : ", ") + c.name + " " + std::to_string(c.min_dihedral);
+    throw AlgorithmError("remesh: the best halo mesh has a minimum dihedral angle of " + std::to_string(best_min) +
+                         " deg, below --min-dihedral " + std::to_string(o.min_dihedral) + " deg (tried: " + tried +
+                         "); nothing written");
+  }
   // Assemble.
   const long no = halo.outer.V.rows(), nho = heart.V.rows(), nto = halo.outer.T.rows(), nth = heart.T.rows();
   TetMesh m;

@@ -19,6 +19,9 @@ struct RemeshOptions {
   /// If the best minimum dihedral angle so far is below this (deg), the other Gmsh
   /// algorithm (HXT for Delaunay and back) is tried too and kept if better. 0: never.
   double min_dihedral_goal = 12;
+  /// The halo is refused (AlgorithmError, nothing written) when the best candidate's
+  /// minimum dihedral angle is below this (deg). 0: accept any valid mesh.
+  double min_dihedral = 12;
 };
 
 /// One mesh tried for the halo.
@@ -45,7 +48,8 @@ struct RemeshReport {
 /// halo (tag halo_tag)]; outer and heart keep their points bit for bit and their cell
 /// order, tags, fibres and data (halo cells and points get zeros).
 /// Throws UsageError if `heart` does not have the reference heart's connectivity,
-/// AlgorithmError if the clearance is too small (before any meshing) or meshing fails.
+/// AlgorithmError if the clearance is too small (before any meshing), meshing fails, or
+/// the best halo mesh is below options.min_dihedral.
 TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable& table,
                        const RemeshOptions& options, RemeshReport& report);
 

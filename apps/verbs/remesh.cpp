@@ -28,6 +28,7 @@ void verb_remesh(CLI::App& app) {
   sub->add_option("--json", a->quality, "Write the quality report to this JSON file (without a file: print it on stdout)")->expected(0, 1);
   sub->add_option("--iterations", a->options.iterations, "CGAL remeshing iterations; 0: Gmsh only (default 3)");
   sub->add_option("--min-dihedral-goal", a->options.min_dihedral_goal, "Below this minimum dihedral angle (deg) the other Gmsh algorithm is tried too; 0: never (default 12)");
+  sub->add_option("--min-dihedral", a->options.min_dihedral, "Refuse (exit 1, nothing written) when the best halo mesh's minimum dihedral angle is below this (deg); 0: accept any valid mesh (default 12)");
   sub->add_option("--algorithm", a->algorithm, "Gmsh 3D algorithm: delaunay (default) or hxt")->check(CLI::IsMember({"delaunay", "hxt"}));
   sub->add_option("--clearance", a->options.clearance, "Minimum heart-to-sphere distance, mm (default: halo.json's)");
   sub->add_option("--gmsh-seconds", a->options.fill.seconds, "Time bound of the Gmsh run, s (default 60)");

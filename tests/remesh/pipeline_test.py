@@ -40,6 +40,10 @@ run("transform", "h/heart.vtu", "--axes", "axes.json", "--translate", "rl=60", "
 p = run("remesh", "--halo", "h/halo.json", "--heart", "far.vtu", "-o", "far_v.vtu", expect=1)
 assert "clearance" in p.stderr and "mm" in p.stderr and p.stderr.count("\n") == 1, p.stderr
 assert not os.path.exists("far_v.vtu")
+# refusal: a quality floor no tetrahedral mesh can meet (every tet has a dihedral <= 70.53 deg)
+p = run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "floor.vtu", "--min-dihedral", "71", expect=1)
+assert "below --min-dihedral" in p.stderr and p.stderr.count("\n") == 1, p.stderr
+assert not os.path.exists("floor.vtu")
 # malformed inputs
 open("bad.json", "w").write("{not json")
 p = run("remesh", "--halo", "bad.json", "--heart", "hv.vtu", "-o", "b.vtu", expect=3)

@@ -7,6 +7,7 @@
 #include "anatomy/mesh_statistics.h"
 #include "anatomy/sites.h"
 #include "anatomy/transmural.h"
+#include "anatomy/wall_islands.h"
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
 #include "geometry/io/read_mesh.h"
@@ -177,6 +178,13 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
   say(o, "mesh: " + std::to_string(m.V.rows()) + " nodes, " + std::to_string(m.T.rows()) +
              " tets; min dihedral " + std::to_string(sliver.min_before_deg) + " -> " +
              std::to_string(sliver.min_after_deg) + " deg");
+
+  // Myocardium cut off from the wall (reachable by no stimulus) goes to the tissue around it.
+  const IslandReport islands = remove_wall_islands(m, kMyo, kLv);
+  if (islands.removed_tets > 0 || islands.kept_large > 0)
+    say(o, "myocardium: " + std::to_string(islands.components) + " node-connected pieces; " +
+               std::to_string(islands.removed_tets) + " tets of the small ones given to the tissue around them" +
+               (islands.kept_large ? ", " + std::to_string(islands.kept_large) + " large ones kept" : ""));
 
   // Thin parts (fat layer, ribs) by centroid if not meshed; skin = the outermost tet layer.
   if (!pr.conforming_fat)

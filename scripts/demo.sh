@@ -7,8 +7,6 @@
 # path it prints last. Outputs go to demo-out/ (or $1). docs/pipeline.md says more.
 # The halo cannot hold the study's ±30 mm moves in the small torso: the demo then runs the
 # study on the small preset with the heart scaled by 0.7 (see below) and says so.
-# UNREACHED=fill: the generated small anatomy has a few endocardial nodes (4-13) that no
-# stimulus reaches; they take the time of the nearest reached node (fill_unreached.py).
 # Environment: ECGTWIN_EXE (binary), ECGTWIN_SHARED (shared data, default ../shared),
 # DEMO_JOBS (make -j, default 2), DEMO_MAKEFLAGS (extra make variables, e.g. "SOBOL=4"),
 # DEMO_HALO_FLAGS (extra `halo` flags, e.g. "--radius 75").
@@ -50,7 +48,7 @@ fi
 t_anatomy=$((SECONDS - start))
 # shellcheck disable=SC2086
 make -f "$root/pipelines/study.mk" -j "${DEMO_JOBS:-2}" MODEL="$model" OUT="$out/study" \
-     ECGTWIN="$e" SHARED="$shared" UNREACHED=fill ANATOMY=$anatomy HALO_FLAGS="$halo_flags" ${DEMO_MAKEFLAGS:-} >"$out/study.log" 2>&1 || {
+     ECGTWIN="$e" SHARED="$shared" ANATOMY=$anatomy HALO_FLAGS="$halo_flags" ${DEMO_MAKEFLAGS:-} >"$out/study.log" 2>&1 || {
   tail -n 30 "$out/study.log" >&2; echo "demo: the study failed, log in $out/study.log" >&2; exit 1; }
 t_total=$((SECONDS - start))
 grep '^study:' "$out/study.log" | grep -v 'study: report' >&2 || true

@@ -1,5 +1,5 @@
 # The sample anatomy (issue 3): generator, Laplace/fibre verification, sidecars, CLI.
-ecgtwin_add_gtest(anatomy_unit SOURCES anatomy_test.cpp transmural_test.cpp
+ecgtwin_add_gtest(anatomy_unit SOURCES anatomy_test.cpp transmural_test.cpp wall_islands_test.cpp
   LIBS ecgtwin::anatomy)
 ecgtwin_add_python_test(NAME anatomy_deterministic SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/deterministic.py)
 ecgtwin_add_cli_test(NAME anatomy_unknown_preset ARGS anatomy --preset huge -o m.vtu EXIT 2

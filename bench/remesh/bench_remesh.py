@@ -64,12 +64,7 @@ rng = np.random.default_rng(2026)
 counts = {"valid": 0, "refused": 0, "failed": 0}
 times, mems, first = [], [], None
 for i in range(a.variants):
-    d = rng.normal(size=3)
-    d *= rng.uniform(0, T) / np.linalg.norm(d)
-    args = ["--translate", f"rl={d[0]:.4f}", "--translate", f"pa={d[1]:.4f}", "--translate", f"si={d[2]:.4f}"]
-    for ax in ("ab", "rl", "pa"):
-        args += ["--rotate", f"{ax}={rng.uniform(-ROT, ROT) / np.sqrt(3):.4f}"]
-    args += ["--scale", f"{np.exp(rng.uniform(-np.log(S), np.log(S))):.5f}"]
+    args = rc.random_move_args(rng, T, ROT, S)
     subprocess.run([EXE, "transform", "h/heart.vtu", "--axes", "axes.json", *args, "-o", f"hv{i}.vtu", "-q"], check=True)
     p, dt, mem, err = timed([EXE, "remesh", "--halo", "h/halo.json", "--heart", f"hv{i}.vtu", "-o", f"v{i}.vtu",
                              "--json", f"q{i}.json", "-q"])

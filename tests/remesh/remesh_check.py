@@ -107,3 +107,16 @@ def check_variant(outer_path, heart_path, variant_path, min_dihedral=12.0):
     dmin = dihedral_min(P, halo).min()
     assert dmin >= min_dihedral, f"min dihedral {dmin:.2f} < {min_dihedral}"
     return len(halo), dmin
+
+
+def random_move_args(rng, translation, rotation, scale):
+    """`ecgtwin transform` steps of one random combined move within the bounds: a translation
+    of uniform length up to `translation` mm in a uniformly random direction, a rotation up to
+    `rotation`/sqrt(3) deg about each of AB, RL, PA, a log-uniform scale in [1/scale, scale]."""
+    d = rng.normal(size=3)
+    d *= rng.uniform(0, translation) / np.linalg.norm(d)
+    args = ["--translate", f"rl={d[0]:.4f}", "--translate", f"pa={d[1]:.4f}", "--translate", f"si={d[2]:.4f}"]
+    for ax in ("ab", "rl", "pa"):
+        args += ["--rotate", f"{ax}={rng.uniform(-rotation, rotation) / np.sqrt(3):.4f}"]
+    args += ["--scale", f"{np.exp(rng.uniform(-np.log(scale), np.log(scale))):.5f}"]
+    return args

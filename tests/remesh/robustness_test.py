@@ -6,7 +6,7 @@ clearance. Prints the counts."""
 import json, os, sys
 import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from remesh_check import run, check_variant, SRC
+from remesh_check import run, check_variant, random_move_args, SRC
 
 import synthetic
 synthetic.make_model("model.vtu", n=(22, 22, 22), half=(170.0, 170.0, 170.0))
@@ -19,12 +19,7 @@ rng = np.random.default_rng(5)
 ok = refused = 0
 worst = 180.0
 for i in range(20):
-    d = rng.normal(size=3)
-    d *= rng.uniform(0, T) / np.linalg.norm(d)
-    args = ["--translate", f"rl={d[0]:.4f}", "--translate", f"pa={d[1]:.4f}", "--translate", f"si={d[2]:.4f}"]
-    for ax in ("ab", "rl", "pa"):
-        args += ["--rotate", f"{ax}={rng.uniform(-ROT, ROT) / np.sqrt(3):.4f}"]
-    args += ["--scale", f"{np.exp(rng.uniform(-np.log(S), np.log(S))):.5f}"]
+    args = random_move_args(rng, T, ROT, S)
     run("transform", "h/heart.vtu", "--axes", "axes.json", *args, "-o", f"hv{i}.vtu", "-q")
     p = run("remesh", "--halo", "h/halo.json", "--heart", f"hv{i}.vtu", "-o", f"v{i}.vtu", "--json", f"q{i}.json", expect=None)
     if p.returncode == 1:

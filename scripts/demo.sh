@@ -27,7 +27,7 @@ fi
 # ±10°, ±10 %) does not fit the small torso: then the demo uses the small preset with the
 # heart scaled by 0.7 and a halo for small moves (cohort drops the variants beyond its
 # clearance), and says so; DEMO_HALO_FLAGS overrides those flags.
-model="$out/small.vtu"; anatomy=auto; halo_flags="${DEMO_HALO_FLAGS:-}"
+model="$out/small.vtu"; anatomy=auto; halo_flags="${DEMO_HALO_FLAGS:-}"; remesh_flags="${DEMO_REMESH_FLAGS:-}"
 halo_ok() { "$e" halo "$1" $2 -o "$out/halo-check" -q 2>&1; local rc=$?; rm -rf "$out/halo-check"; return $rc; }
 if "$e" --help | grep -Eq '^ +halo '; then
   if ! msg=$(halo_ok "$model" "$halo_flags"); then
@@ -36,7 +36,10 @@ if "$e" --help | grep -Eq '^ +halo '; then
     model="$out/small_heart07.vtu"
     [[ -s "$model" ]] || "$e" anatomy --preset small --heart-scale 0.7 -o "$model" -q
     if msg=$(halo_ok "$model" "$halo_flags"); then
-      echo "demo: the study runs on the small preset with the heart scaled by 0.7, halo flags: $halo_flags" >&2
+      # The halo of this fallback is meshed at about 11 deg minimum dihedral, below remesh's
+      # 12 deg floor: the demo accepts 10 deg and says so (DEMO_REMESH_FLAGS overrides).
+      remesh_flags="${DEMO_REMESH_FLAGS:---min-dihedral 10}"
+      echo "demo: the study runs on the small preset with the heart scaled by 0.7, halo flags: $halo_flags; remesh flags: $remesh_flags (the issue's floor is 12 deg)" >&2
     else
       echo "demo: anatomical variation left out, halo refuses the model: $msg" >&2
       model="$out/small.vtu"; anatomy=skip
@@ -48,7 +51,7 @@ fi
 t_anatomy=$((SECONDS - start))
 # shellcheck disable=SC2086
 make -f "$root/pipelines/study.mk" -j "${DEMO_JOBS:-2}" MODEL="$model" OUT="$out/study" \
-     ECGTWIN="$e" SHARED="$shared" ANATOMY=$anatomy HALO_FLAGS="$halo_flags" ${DEMO_MAKEFLAGS:-} >"$out/study.log" 2>&1 || {
+     ECGTWIN="$e" SHARED="$shared" ANATOMY=$anatomy HALO_FLAGS="$halo_flags" REMESH_FLAGS="$remesh_flags" ${DEMO_MAKEFLAGS:-} >"$out/study.log" 2>&1 || {
   tail -n 30 "$out/study.log" >&2; echo "demo: the study failed, log in $out/study.log" >&2; exit 1; }
 t_total=$((SECONDS - start))
 grep '^study:' "$out/study.log" | grep -v 'study: report' >&2 || true

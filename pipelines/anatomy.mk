@@ -12,7 +12,8 @@ HAVE_REMESH := $(if $(filter skip,$(ANATOMY)),,$(shell h=$$($(ECGTWIN) --help 2>
 # for the study's ±30 mm ball: variants beyond the clearance are then dropped by cohort).
 HALO_FLAGS ?=
 # Extra `remesh` flags. The default keeps remesh's floor: a halo below 12 deg minimum
-# dihedral is refused and the build stops (e.g. REMESH_FLAGS=--min-dihedral 10 accepts it).
+# dihedral is refused and the build stops (REMESH_FLAGS=--min-dihedral 0 accepts any valid
+# mesh). The quality report of each variant goes beside it (quality.json).
 REMESH_FLAGS ?=
 # Combined variants: SOBOL samples of all seven parameters (scrambled with SOBOL_SEED).
 SOBOL ?= 8
@@ -66,7 +67,7 @@ $(A)/v/ref/heart.vtu: $(H)/heart.vtu $(A)/axes.json $(H)/halo.json
 	@mkdir -p $(@D)
 	$(ECGTWIN) transform $(H)/heart.vtu --axes $(A)/axes.json --scale 1 --halo $(H)/halo.json -q -o $@ --transform-json $(@D)/transform.json
 $(A)/v/%/model.vtu: $(A)/v/%/heart.vtu $(H)/halo.json $(H)/outer.vtu
-	$(ECGTWIN) remesh --halo $(H)/halo.json --heart $< $(REMESH_FLAGS) -o $@ -q
+	$(ECGTWIN) remesh --halo $(H)/halo.json --heart $< $(REMESH_FLAGS) --json $(@D)/quality.json -o $@ -q
 $(A)/v/%/heart_in_model.vtu $(A)/v/%/heart_in_model.nod: $(A)/v/%/model.vtu
 	$(ECGTWIN) extract $< --tissues $(HEART_TISSUES) -o $(A)/v/$*/heart_in_model.vtu -q
 $(A)/v/%/lf.json: $(A)/v/%/model.vtu $(REF)/electrodes.json

@@ -7,6 +7,7 @@
 #include "geometry/io/read_mesh.h"
 #include "geometry/json_file.h"
 #include "geometry/submesh.h"
+#include "remesh/remesh.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -14,18 +15,6 @@
 namespace ecgtwin {
 
 namespace {
-nlohmann::ordered_json quality_json(const QualitySummary& q) {
-  nlohmann::ordered_json j;
-  j["tets"] = q.tets;
-  j["min_dihedral_deg"] = q.min_dihedral;
-  j["max_dihedral_deg"] = q.max_dihedral;
-  j["min_volume_mm3"] = q.min_volume;
-  j["total_volume_mm3"] = q.total_volume;
-  j["radius_edge_max"] = q.radius_edge_max;
-  j["min_dihedral_histogram"] = {{"bin_deg", q.min_dihedral_histogram.empty() ? 0.0 : 180.0 / double(q.min_dihedral_histogram.size())},
-                                 {"counts", q.min_dihedral_histogram}};
-  return j;
-}
 std::string join(const std::string& dir, const std::string& name) { return (std::filesystem::path(dir) / name).string(); }
 } // namespace
 
@@ -57,7 +46,7 @@ nlohmann::ordered_json write_halo(const std::string& dir, const HaloParts& p, co
   j["cut_tissues"] = cut;
   j["halo_tag"] = p.halo_tag;
   j["heart_tags"] = table.of(heart_tissues());
-  j["layer"] = quality_json(p.layer_quality);
+  j["layer"] = quality_summary_json(p.layer_quality);
   j["model"] = model_path;
   j["files"] = {{"outer", "outer.vtu"}, {"heart", "heart.vtu"},
                 {"outer_point_map", "outer.nod"}, {"outer_cell_map", "outer.eidx"},

@@ -152,24 +152,26 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
   return m;
 }
 
+nlohmann::ordered_json quality_summary_json(const QualitySummary& s) {
+  nlohmann::ordered_json j;
+  j["tets"] = s.tets;
+  j["min_dihedral_deg"] = s.min_dihedral;
+  j["max_dihedral_deg"] = s.max_dihedral;
+  j["min_volume_mm3"] = s.min_volume;
+  j["max_volume_mm3"] = s.max_volume;
+  j["total_volume_mm3"] = s.total_volume;
+  j["radius_edge_max"] = s.radius_edge_max;
+  nlohmann::ordered_json p;
+  for (size_t i = 0; i < s.percentiles.size() && i < s.radius_edge_percentiles.size(); ++i)
+    p["p" + std::to_string(int(s.percentiles[i]))] = s.radius_edge_percentiles[i];
+  j["radius_edge_percentiles"] = p;
+  j["min_dihedral_histogram"] = {{"bin_deg", s.min_dihedral_histogram.empty() ? 0.0 : 180.0 / double(s.min_dihedral_histogram.size())},
+                                 {"counts", s.min_dihedral_histogram}};
+  return j;
+}
+
 nlohmann::ordered_json report_json(const RemeshReport& r) {
-  auto q = [](const QualitySummary& s) {
-    nlohmann::ordered_json j;
-    j["tets"] = s.tets;
-    j["min_dihedral_deg"] = s.min_dihedral;
-    j["max_dihedral_deg"] = s.max_dihedral;
-    j["min_volume_mm3"] = s.min_volume;
-    j["max_volume_mm3"] = s.max_volume;
-    j["total_volume_mm3"] = s.total_volume;
-    j["radius_edge_max"] = s.radius_edge_max;
-    nlohmann::ordered_json p;
-    for (size_t i = 0; i < s.percentiles.size() && i < s.radius_edge_percentiles.size(); ++i)
-      p["p" + std::to_string(int(s.percentiles[i]))] = s.radius_edge_percentiles[i];
-    j["radius_edge_percentiles"] = p;
-    j["min_dihedral_histogram"] = {{"bin_deg", s.min_dihedral_histogram.empty() ? 0.0 : 180.0 / double(s.min_dihedral_histogram.size())},
-                                   {"counts", s.min_dihedral_histogram}};
-    return j;
-  };
+  const auto q = quality_summary_json;
   nlohmann::ordered_json j;
   j["units"] = {{"length", "mm"}, {"volume", "mm^3"}, {"angle", "deg"}, {"time", "s"}};
   j["method"] = r.method;

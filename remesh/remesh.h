@@ -53,6 +53,10 @@ struct RemeshReport {
 TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable& table,
                        const RemeshOptions& options, RemeshReport& report);
 
+/// A quality summary as JSON (tets, dihedral extremes, volumes, radius-edge maximum and
+/// percentiles, min-dihedral histogram); used by quality.json and halo.json.
+nlohmann::ordered_json quality_summary_json(const QualitySummary& s);
+
 nlohmann::ordered_json report_json(const RemeshReport& r);
 
 } // namespace ecgtwin

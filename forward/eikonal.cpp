@@ -1,5 +1,6 @@
 #include "forward/eikonal.h"
 
+#include "forward/eikonal_local.h"
 #include "geometry/errors.h"
 
 #include <tbb/blocked_range.h>
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <ctime>
@@ -24,7 +26,8 @@
 namespace ecgtwin {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using eikonal_detail::kInf;
+using eikonal_detail::LocalMin;
 
 /// An uninitialised array of n trivial values in 2 MiB-aligned memory, marked for
 /// transparent huge pages on Linux: the big per-tet arrays then cost a few hundred page
@@ -140,78 +143,66 @@ BigArray<TetGram> tet_grams(const Points& V, const Tets& T, const TetMetrics& m)
   return K;
 }
 
-/// Interior stationary point of T(p) + |x − p|_M over the edge p = x_k + μ (x_j − x_k),
-/// μ ∈ (0, 1), given Pjj = y_jᵀMy_j, Pjk, Pkk with y = x − x_node; +inf when there is
-/// none (the function is convex in μ: then the minimum is at an end point, a vertex
-/// candidate Tj + sqrt(Pjj) or Tk + sqrt(Pkk) that the caller takes separately).
-inline double edge_interior(double Tj, double Tk, double Pjj, double Pjk, double Pkk) {
-  const double G = Pjj - 2 * Pjk + Pkk, g = Pjk - Pkk, dT = Tj - Tk;
-  if (!(G > 0)) return kInf;
-  const double s = 1 - dT * dT / G;
-  if (!(s > 0)) return kInf;
-  const double h = std::max(Pkk - g * g / G, 0.0);
-  const double n = std::sqrt(h / s);
-  const double mu = (-g - n * dT) / G;
-  return mu > 0 && mu < 1 ? Tk + mu * dT + n : kInf;
-}
-
-struct LocalGram {
-  double Paa, Pbb, Pcc, Pab, Pac, Pbc;
-  int a, b, c;
+/// The factor source of a node's value and the metric distance r = T0 − t to it (ms).
+struct NodeFactor {
+  double r = 0;
+  int s = -1;
 };
 
-/// P(j, k) = (x_l − x_j)ᵀ M (x_l − x_k) for the three other vertices of local vertex l.
-inline LocalGram local_gram(const std::array<double, 6>& K, int l) {
-  // Full 4x4 Gram of e_k = x_k − x_0 (e_0 = 0): g(j, k) = e_jᵀ M e_k.
-  const double g4[4][4] = {{0, 0, 0, 0},
-                           {0, K[0], K[1], K[2]},
-                           {0, K[1], K[3], K[4]},
-                           {0, K[2], K[4], K[5]}};
-  static const int others[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
-  const int a = others[l][0], b = others[l][1], c = others[l][2];
-  auto P = [&](int j, int k) { return g4[l][l] - g4[l][k] - g4[j][l] + g4[j][k]; };
-  return {P(a, a), P(b, b), P(c, c), P(a, b), P(a, c), P(b, c), a, b, c};
+/// sqrt((x − x0)ᵀ M (x − x0)) of a factor source (ms).
+inline double source_distance(const FactorSource& f, double x, double y, double z) {
+  const double dx = x - f.x0.x(), dy = y - f.x0.y(), dz = z - f.x0.z();
+  const auto& m = f.metric;
+  const double q = m[0] * dx * dx + m[3] * dy * dy + m[5] * dz * dz +
+                   2 * (m[1] * dx * dy + m[2] * dx * dz + m[4] * dy * dz);
+  return std::sqrt(std::max(q, 0.0));
 }
 
-/// The exact Hopf-Lax update of local vertex `l` of a tet from the opposite face (a, b, c):
-/// minimum over the triangle of the linear interpolant of T plus the metric distance to
-/// the vertex. Infinite vertex times restrict the minimum to the finite edge or vertex.
-/// K is the tet's Gram matrix (tet_grams); T4 the times of its 4 vertices.
-double tet_update(const std::array<double, 6>& K, int l, const double* T4) {
-  const LocalGram q = local_gram(K, l);
-  const double Ta = T4[q.a], Tb = T4[q.b], Tc = T4[q.c];
-  const double Paa = q.Paa, Pbb = q.Pbb, Pcc = q.Pcc, Pab = q.Pab, Pac = q.Pac, Pbc = q.Pbc;
-  const bool fa = Ta < kInf, fb = Tb < kInf, fc = Tc < kInf;
-  if (fa && fb && fc) {
-    // q(λ) = y_c + λ1 (y_a − y_c) + λ2 (y_b − y_c); G = EᵀME, g = EᵀM y_c.
-    const double G11 = Paa - 2 * Pac + Pcc, G22 = Pbb - 2 * Pbc + Pcc;
-    const double G12 = Pab - Pac - Pbc + Pcc;
-    const double g1 = Pac - Pcc, g2 = Pbc - Pcc;
-    const double det = G11 * G22 - G12 * G12;
-    if (det > 1e-14 * G11 * G22) {
-      const double i11 = G22 / det, i22 = G11 / det, i12 = -G12 / det;
-      const double d1 = Ta - Tc, d2 = Tb - Tc;
-      const double w1 = i11 * d1 + i12 * d2, w2 = i12 * d1 + i22 * d2;
-      const double s = 1 - (d1 * w1 + d2 * w2);
-      if (s > 0) {
-        const double l01 = -(i11 * g1 + i12 * g2), l02 = -(i12 * g1 + i22 * g2);
-        const double h = std::max(Pcc + g1 * l01 + g2 * l02, 0.0);
-        const double n = std::sqrt(h / s);
-        const double l1 = l01 - n * w1, l2 = l02 - n * w2;
-        if (l1 >= 0 && l2 >= 0 && l1 + l2 <= 1) return Tc + l1 * d1 + l2 * d2 + n;
-      }
-    }
+/// The factored correction of candidate c of face vertices f[3] (global ids) of a tet with
+/// edge Gram matrix K: for a source s of the vertices with a positive weight, adds
+/// T0_s(p*) − Σ wⱼ T0_s(xⱼ) (≤ 0: T0 is convex), i.e. interpolates u = T − T0_s linearly
+/// instead of T; with several such sources (where fronts meet) the smallest result.
+/// Returns the source used (that of the heaviest vertex when there is none). Skipped when
+/// it cannot make c beat `best`: |correction| ≤ d²/(2ρ) for a face of diameter d at
+/// distance ρ ≥ min rⱼ − d from the source (the Hessian of a norm is ≤ M/|y|), taken 4
+/// times larger, with d from the tet's local metric standing in for the source's.
+inline int factor_correct(LocalMin& c, double best, const std::array<double, 6>& K, const int* f,
+                          const Points& V, const std::vector<NodeFactor>& nf,
+                          const std::vector<FactorSource>& sources) {
+  int cand[3], nc = 0, heavy = 0;
+  double rmin = kInf;
+  for (int j = 0; j < 3; ++j) {
+    if (c.w[j] > c.w[heavy]) heavy = j;
+    if (!(c.w[j] > 0)) continue;
+    const NodeFactor& n = nf[f[j]];
+    rmin = std::min(rmin, n.r);
+    if (n.s >= 0 && std::find(cand, cand + nc, n.s) == cand + nc) cand[nc++] = n.s;
   }
-  // The minimum lies on the boundary of the finite part of the face.
-  // Vertex candidates once each, then the edges' interior stationary points.
-  double best = kInf;
-  if (fa) best = std::min(best, Ta + std::sqrt(Paa));
-  if (fb) best = std::min(best, Tb + std::sqrt(Pbb));
-  if (fc) best = std::min(best, Tc + std::sqrt(Pcc));
-  if (fa && fb) best = std::min(best, edge_interior(Ta, Tb, Paa, Pab, Pbb));
-  if (fa && fc) best = std::min(best, edge_interior(Ta, Tc, Paa, Pac, Pcc));
-  if (fb && fc) best = std::min(best, edge_interior(Tb, Tc, Pbb, Pbc, Pcc));
-  return best;
+  if (nc == 0) return nf[f[heavy]].s;
+  const double d2 = std::max({K[0], K[3], K[5], K[0] - 2 * K[1] + K[3], K[0] - 2 * K[2] + K[5],
+                              K[3] - 2 * K[4] + K[5]});
+  const double d = std::sqrt(d2);
+  if (rmin > 2 * d && c.t - 2 * d2 / (rmin - d) >= best) return nf[f[heavy]].s;
+  double p[3] = {0, 0, 0};
+  for (int j = 0; j < 3; ++j)
+    if (c.w[j] > 0)
+      for (int k = 0; k < 3; ++k) p[k] += c.w[j] * V(f[j], k);
+  double corr = kInf;
+  int used = -1;
+  for (int q = 0; q < nc; ++q) {
+    const FactorSource& src = sources[cand[q]];
+    double lin = 0;
+    for (int j = 0; j < 3; ++j)
+      if (c.w[j] > 0) {
+        const NodeFactor& n = nf[f[j]];
+        const double r = n.s == cand[q] ? n.r : source_distance(src, V(f[j], 0), V(f[j], 1), V(f[j], 2));
+        lin += c.w[j] * r;
+      }
+    const double x = std::min(source_distance(src, p[0], p[1], p[2]) - lin, 0.0);
+    if (x < corr) corr = x, used = cand[q];
+  }
+  c.t += corr;
+  return used;
 }
 
 template <class F>
@@ -254,6 +245,7 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
     throw UsageError("solve_eikonal: tet node id out of range");
   if (T.rows() >= (1L << 29)) throw UsageError("solve_eikonal: more than 2^29 tets");
   const std::clock_t c0 = std::clock();
+  const auto w0 = std::chrono::steady_clock::now();
   const Csr nt = node_tets(T, metrics, nv);
   const Csr nb = node_neighbours(T, nt, nv);
   const auto K = tet_grams(V, T, metrics);
@@ -267,12 +259,34 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
   std::vector<int> pending, released;
   for (long i = 0; i < nv; ++i)
     if (u[i] < kInf) pending.push_back(int(i)), pending_flag[i] = 1;
+  // Factored scheme: the source of each node's value and T0 of that source at the node.
+  const bool factored = !o.sources.empty();
+  std::vector<NodeFactor> nf;
+  auto factor_at = [&](int s, long i) {
+    return NodeFactor{s < 0 ? 0.0 : source_distance(o.sources[s], V(i, 0), V(i, 1), V(i, 2)), s};
+  };
+  if (factored) {
+    nf.assign(nv, NodeFactor{});
+    if (!o.initial_source.empty() && long(o.initial_source.size()) != nv)
+      throw UsageError("solve_eikonal: " + std::to_string(o.initial_source.size()) + " initial sources for " +
+                       std::to_string(nv) + " nodes");
+    for (long i = 0; i < long(o.initial_source.size()); ++i) {
+      const int s = o.initial_source[i];
+      if (s >= long(o.sources.size()) || s < -1)
+        throw UsageError("solve_eikonal: node " + std::to_string(i) + " has factor source " + std::to_string(s) +
+                         " of " + std::to_string(o.sources.size()));
+      if (s >= 0 && u[i] < kInf) nf[i] = factor_at(s, i);
+    }
+  }
 
   EikonalStats st;
   const std::clock_t c1 = std::clock();
   st.setup_cpu = double(c1 - c0) / CLOCKS_PER_SEC;
+  const auto w1 = std::chrono::steady_clock::now();
+  st.setup_wall = std::chrono::duration<double>(w1 - w0).count();
   const long max_rounds = o.max_rounds > 0 ? o.max_rounds : 20 * std::max(nv, 1L);
   std::vector<double> next;
+  std::vector<int> next_src;
   while (!pending.empty()) {
     if (st.rounds >= max_rounds)
       throw AlgorithmError("eikonal: no convergence after " + std::to_string(st.rounds) + " rounds");
@@ -290,10 +304,13 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
       }
     });
     next.resize(active.size());
+    if (factored) next_src.resize(active.size());
+    static const int others[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
     tbb::parallel_for(tbb::blocked_range<long>(0, long(active.size())), [&](const tbb::blocked_range<long>& r) {
       for (long k = r.begin(); k < r.end(); ++k) {
         const int i = active[k];
         double best = u[i];
+        int best_src = factored ? nf[i].s : -1;
         for (long e = nt.start[i]; e < nt.start[i + 1]; ++e) {
           const int t = nt.items[e] >> 2, l = nt.items[e] & 3;
           const int* tv = &T(t, 0);
@@ -307,9 +324,18 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
           T4[l] = kInf;
           const double lower = std::min(std::min(T4[0], T4[1]), std::min(T4[2], T4[3]));
           if (lower + K[t].height[l] >= best) continue;
-          best = std::min(best, tet_update(K[t].k, l, T4));
+          LocalMin c = eikonal_detail::tet_update(K[t].k, l, T4);
+          if (!factored) {
+            best = std::min(best, c.t);
+            continue;
+          }
+          if (!(c.t < kInf)) continue;
+          const int f[3] = {tv[others[l][0]], tv[others[l][1]], tv[others[l][2]]};
+          const int cs = factor_correct(c, best, K[t].k, f, V, nf, o.sources);
+          if (c.t < best) best = c.t, best_src = cs;
         }
         next[k] = best;
+        if (factored) next_src[k] = best_src;
       }
     });
     st.updates += long(active.size());
@@ -324,11 +350,13 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
     for (int q : improved) {
       const int i = active[q];
       u[i] = next[q];
+      if (factored && nf[i].s != next_src[q]) nf[i] = factor_at(next_src[q], i);
       if (!pending_flag[i]) pending_flag[i] = 1, pending.push_back(i);
     }
     st.changes += long(improved.size());
   }
   st.solve_cpu = double(std::clock() - c1) / CLOCKS_PER_SEC;
+  st.solve_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w1).count();
   if (stats) *stats = st;
   return u;
 }

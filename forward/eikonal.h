@@ -8,6 +8,9 @@
 
 #include <Eigen/Core>
 
+#include <array>
+#include <vector>
+
 namespace ecgtwin {
 
 /// #T by 6 inverse conduction tensors M = D⁻¹ per tet, ms²/mm² (D in (mm/ms)²), upper
@@ -22,7 +25,25 @@ Eigen::Matrix<double, 1, 6> metric_from_velocities(const Eigen::Vector3d& fibre,
                                                    const Eigen::Vector3d& sheet, double vf,
                                                    double vs, double vn);
 
+/// A point source of the factored scheme: T0(x) = t + sqrt((x − x0)ᵀ M (x − x0)), the exact
+/// arrival from x0 in the homogeneous medium of the source's local metric M = D⁻¹.
+struct FactorSource {
+  Eigen::Vector3d x0{0, 0, 0};          ///< mm
+  double t = 0;                         ///< ms
+  std::array<double, 6> metric{};       ///< M as in TetMetrics, ms²/mm²
+};
+
 struct EikonalOptions {
+  /// Factored update (T = T0 + u near a point source, Fomel, Luo & Zhong 2009; Luo & Qian
+  /// 2012): each node carries the source its value comes from; a tet update whose face
+  /// minimiser p* lies on vertices of one source s is corrected by T0_s(p*) − Σ wⱼ T0_s(xⱼ)
+  /// (the linear interpolant of u = T − T0 instead of T; exact for a homogeneous point
+  /// source, an O(h²/r) consistent correction elsewhere; the local metric still gives the
+  /// distance term). Empty `sources`: the plain scheme (linear interpolation of T).
+  std::vector<FactorSource> sources;
+  /// #V source index of each node's initial value (−1: none); empty = all −1.
+  std::vector<int> initial_source;
+
   /// A node is updated again only when its time drops by more than
   /// rel_tolerance·T + abs_tolerance (ms); smaller changes are discarded, which bounds
   /// the error of the converged fixed point by about that much.
@@ -37,6 +58,7 @@ struct EikonalStats {
   long long changes = 0;  ///< node values that decreased
   double setup_cpu = 0;   ///< process CPU seconds (std::clock, all threads) in the set-up
   double solve_cpu = 0;   ///< process CPU seconds in the rounds
+  double setup_wall = 0, solve_wall = 0; ///< the same in wall-clock seconds (steady_clock)
 };
 
 /// Solves the Eikonal equation from `initial` (#V, ms; +inf where not given). Given times

@@ -36,8 +36,22 @@ Activation compute_activation(const TetMesh& mesh, const TagTable& tags, const C
       }
   const Eigen::VectorXd init = stimulus_times(stimuli, mesh.V, active, o.stimuli_name);
 
+  EikonalOptions eo = o.eikonal;
+  if (o.factored) {
+    eo.sources.clear();
+    eo.initial_source.assign(nv, -1);
+    for (long i = 0; i < nv; ++i) {
+      if (!std::isfinite(init[i])) continue;
+      FactorSource f;
+      f.x0 = mesh.V.row(i).transpose();
+      f.t = init[i];
+      for (int k = 0; k < 6; ++k) f.metric[k] = metrics(tet_of[i], k);
+      eo.initial_source[i] = int(eo.sources.size());
+      eo.sources.push_back(f);
+    }
+  }
   Activation a;
-  a.time = solve_eikonal(mesh.V, mesh.T, metrics, init, o.eikonal, &a.stats);
+  a.time = solve_eikonal(mesh.V, mesh.T, metrics, init, eo, &a.stats);
   std::vector<long> parent(nv);
   std::iota(parent.begin(), parent.end(), 0);
   for (long i = 0; i < nv; ++i) {

@@ -44,6 +44,20 @@ Eigen::VectorXd point_source_initial(const Points& V, const PointSource& p, doub
   return t;
 }
 
+EikonalOptions point_source_factored(const PointSource& p, const Eigen::VectorXd& initial) {
+  EikonalOptions o;
+  const auto m = metric_from_velocities(p.fibre, p.sheet, p.vf, p.vs, p.vn);
+  FactorSource f;
+  f.x0 = p.x0;
+  f.t = p.t0;
+  for (int k = 0; k < 6; ++k) f.metric[k] = m(k);
+  o.sources = {f};
+  o.initial_source.assign(initial.size(), -1);
+  for (long i = 0; i < initial.size(); ++i)
+    if (std::isfinite(initial[i])) o.initial_source[i] = 0;
+  return o;
+}
+
 std::vector<BandError> band_errors(const Points& V, const Eigen::VectorXd& computed,
                                    const Eigen::VectorXd& exact, const Eigen::Vector3d& x0,
                                    double h, double skip) {

@@ -24,6 +24,10 @@ TetMetrics uniform_metrics(long tets, const PointSource& p);
 /// The nearest node always gets its exact time, so the ball is never empty.
 Eigen::VectorXd point_source_initial(const Points& V, const PointSource& p, double ball);
 
+/// Solver options for the factored scheme on this problem: one factor source at x0 (time
+/// t0, the medium's metric), the source of every node with a finite `initial` time.
+EikonalOptions point_source_factored(const PointSource& p, const Eigen::VectorXd& initial);
+
 /// Error statistics of one band of Euclidean distance from the source [lo, hi) in edge
 /// lengths h. Relative error = (T − T_exact) / T_exact; `max_rel` is the largest |·|.
 struct BandError {

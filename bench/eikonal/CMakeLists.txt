@@ -3,4 +3,4 @@
 add_executable(eikonal_block eikonal_block.cpp)
 target_link_libraries(eikonal_block PRIVATE ecgtwin::forward nlohmann_json::nlohmann_json TBB::tbb)
 add_executable(eikonal_order eikonal_order.cpp)
-target_link_libraries(eikonal_order PRIVATE ecgtwin::forward TBB::tbb)
+target_link_libraries(eikonal_order PRIVATE ecgtwin::forward nlohmann_json::nlohmann_json TBB::tbb)

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Side-by-side point-source benchmark: ecgtwin's Eikonal solver and fim-python's CPU
-solver (active list, float32) on the same Kuhn-split block and velocities (fibres at an
+solver (active list, float32) on the same Kuhn-split block (ecgtwin with its default
+factored scheme and with the plain one) and velocities (fibres at an
 arbitrary angle, 0.6/0.4/0.2 m/s), both scored against the exact solution
 T = sqrt((x-x0)^T D^-1 (x-x0)) by distance bands in edge lengths. Both get the same
 initial data: every node within `ball` edge lengths of x0 gets its exact time.
@@ -60,8 +61,12 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for n in a.n:
             prefix = os.path.join(tmp, f"b{n}")
-            ours = json.loads(subprocess.run([a.block, str(n), "--ball", str(a.ball), "--threads", str(a.threads),
-                                              "--write", prefix], check=True, capture_output=True, text=True).stdout)
+            def run_block(scheme, write):
+                args = [a.block, str(n), "--ball", str(a.ball), "--threads", str(a.threads), "--scheme", scheme]
+                return json.loads(subprocess.run(args + (["--write", prefix] if write else []), check=True,
+                                                 capture_output=True, text=True).stdout)
+            ours = run_block("factored", True)
+            ours_plain = run_block("plain", False)
             q = json.load(open(prefix + ".problem.json"))
             pts = np.fromfile(prefix + ".points.f64", dtype=np.float64).reshape(-1, 3)
             tets = np.fromfile(prefix + ".tets.i32", dtype=np.int32).reshape(-1, 4)
@@ -74,7 +79,7 @@ def main():
             exact = np.sqrt(np.einsum("ij,jk,ik->i", d, Minv, d))
             ball = np.linalg.norm(d, axis=1) <= a.ball * h
             ball[np.argmin(np.linalg.norm(d, axis=1))] = True
-            entry = {"n": n, "nodes": len(pts), "tets": len(tets), "ecgtwin": ours}
+            entry = {"n": n, "nodes": len(pts), "tets": len(tets), "ecgtwin": ours, "ecgtwin_plain": ours_plain}
             if len(pts) <= a.skip_fim_above:
                 t0 = time.perf_counter()
                 solver = create_fim_solver(pts, tets, np.broadcast_to(D, (len(tets), 3, 3)).astype(np.float32),

@@ -1,5 +1,5 @@
 // Point-source verification and timing on a structured block, printing JSON. Usage:
-//   eikonal_block N [--size MM] [--ball EDGES] [--threads K] [--write PREFIX]
+//   eikonal_block N [--size MM] [--ball EDGES] [--threads K] [--scheme factored|plain] [--write PREFIX]
 // N cubes per side (6 Kuhn tets each), block [0,size]^3, source at the centre, fibres at
 // an arbitrary angle, 0.6/0.4/0.2 m/s; nodes within `ball` edge lengths get the exact
 // time. --write PREFIX stores PREFIX.points.f64 (#V×3), PREFIX.tets.i32 (#T×4),
@@ -20,19 +20,21 @@ using namespace ecgtwin;
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: eikonal_block N [--size MM] [--ball EDGES] [--threads K] [--write PREFIX]\n";
+    std::cerr << "usage: eikonal_block N [--size MM] [--ball EDGES] [--threads K] [--scheme factored|plain] "
+                 "[--write PREFIX]\n";
     return 2;
   }
   const int n = std::stoi(argv[1]);
   double size = 20, ball = 2.5;
   int threads = 0;
-  std::string write;
+  std::string write, scheme = "factored";
   for (int a = 2; a + 1 < argc; a += 2) {
     const std::string k = argv[a], v = argv[a + 1];
     if (k == "--size") size = std::stod(v);
     else if (k == "--ball") ball = std::stod(v);
     else if (k == "--threads") threads = std::stoi(v);
     else if (k == "--write") write = v;
+    else if (k == "--scheme") scheme = v;
 
   }
   std::unique_ptr<tbb::global_control> gc;
@@ -51,11 +53,13 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   const TetMetrics metrics = uniform_metrics(m.T.rows(), p);
   EikonalStats st;
-  const Eigen::VectorXd t = solve_eikonal(m.V, m.T, metrics, init, {}, &st);
+  const EikonalOptions eo = scheme == "plain" ? EikonalOptions{} : point_source_factored(p, init);
+  const Eigen::VectorXd t = solve_eikonal(m.V, m.T, metrics, init, eo, &st);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json j;
-  j["units"] = {{"time", "ms"}, {"length", "mm"}, {"wall", "s"}, {"setup_cpu", "s"}, {"solve_cpu", "s"}, {"bands", "edge lengths"}};
+  j["units"] = {{"time", "ms"}, {"length", "mm"}, {"wall", "s"}, {"setup_cpu", "s"}, {"solve_cpu", "s"}, {"setup_wall", "s"}, {"solve_wall", "s"}, {"bands", "edge lengths"}};
   j["solver"] = "ecgtwin";
+  j["scheme"] = scheme;
   j["nodes"] = m.V.rows();
   j["tets"] = m.T.rows();
   j["edge"] = h;
@@ -64,6 +68,8 @@ int main(int argc, char** argv) {
   j["wall"] = secs;
   j["setup_cpu"] = st.setup_cpu;
   j["solve_cpu"] = st.solve_cpu;
+  j["setup_wall"] = st.setup_wall;
+  j["solve_wall"] = st.solve_wall;
   j["rounds"] = st.rounds;
   j["updates_per_node"] = double(st.updates) / double(m.V.rows());
   j["max_exact"] = exact.maxCoeff();

@@ -49,18 +49,66 @@ StimulusSite site(const std::string& name, double onset, std::vector<long> nodes
 TEST(Eikonal, ByteIdenticalAtAnyThreadCount) {
   const TetMesh m = fibred_block(14, 14);
   const std::vector<StimulusSite> sites = {site("a", 0, {0, 1, 15}), site("b", 7.5, {3000})};
-  Eigen::VectorXd t1, t2;
-  {
-    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 1);
-    t1 = compute_activation(m, default_tag_table(), default_cv_table(), sites).time;
+  for (bool factored : {true, false}) {
+    ActivationOptions o;
+    o.factored = factored;
+    Eigen::VectorXd t1, t2;
+    {
+      tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 1);
+      t1 = compute_activation(m, default_tag_table(), default_cv_table(), sites, o).time;
+    }
+    {
+      tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 2);
+      t2 = compute_activation(m, default_tag_table(), default_cv_table(), sites, o).time;
+    }
+    ASSERT_EQ(t1.size(), t2.size());
+    EXPECT_EQ(std::memcmp(t1.data(), t2.data(), sizeof(double) * t1.size()), 0) << "factored " << factored;
+    EXPECT_TRUE(t1.allFinite());
   }
-  {
-    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 3);
-    t2 = compute_activation(m, default_tag_table(), default_cv_table(), sites).time;
+}
+
+TEST(Eikonal, FactoredSchemeOnVaryingFibresConvergesFasterToTheSameSolution) {
+  // Fibres rotating by 69 degrees across the block: the factor (the source's metric) is
+  // only a helper there, the local solver uses each tet's own metric. Both schemes on
+  // n = 16 are compared with the factored solution on n = 32 at the coarse nodes (no exact
+  // solution here). Measured: factored max 2.2 %, mean 0.45 %; plain max 21 %, mean 3.3 %
+  // (the plain scheme converges to the same values, slowly: 14 % / 9 % max at n = 32 / 64).
+  const double size = 16;
+  Eigen::VectorXd t[2][2]; // [level][factored]
+  for (int level = 0; level < 2; ++level) {
+    const int n = 16 << level, r = 1 << level;
+    const TetMesh m = fibred_block(n, size);
+    const std::vector<StimulusSite> sites = {site("a", 0, {2 * r + (n + 1) * (3 * r + (n + 1) * 4 * r)})};
+    for (int f = 0; f < 2; ++f) {
+      ActivationOptions o;
+      o.factored = f == 1;
+      const Eigen::VectorXd full = compute_activation(m, default_tag_table(), default_cv_table(), sites, o).time;
+      t[level][f].resize(17 * 17 * 17);
+      for (int k = 0; k <= 16; ++k)
+        for (int j = 0; j <= 16; ++j)
+          for (int i = 0; i <= 16; ++i) t[level][f][i + 17 * (j + 17 * k)] = full[r * (i + (n + 1) * (j + (n + 1) * k))];
+    }
   }
-  ASSERT_EQ(t1.size(), t2.size());
-  EXPECT_EQ(std::memcmp(t1.data(), t2.data(), sizeof(double) * t1.size()), 0);
-  EXPECT_TRUE(t1.allFinite());
+  const Eigen::VectorXd& ref = t[1][1];
+  double max_rel[2] = {0, 0}, mean_rel[2] = {0, 0};
+  long count = 0;
+  for (long i = 0; i < ref.size(); ++i) {
+    if (ref[i] < 2) continue; // the source's neighbourhood
+    ++count;
+    for (int f = 0; f < 2; ++f) {
+      const double e = std::abs(t[0][f][i] - ref[i]) / ref[i];
+      max_rel[f] = std::max(max_rel[f], e), mean_rel[f] += e;
+    }
+  }
+  ASSERT_GT(count, 4000);
+  for (double& x : mean_rel) x /= double(count);
+  EXPECT_LT(max_rel[1], 0.04);
+  EXPECT_LT(mean_rel[1], 0.008);
+  EXPECT_GT(max_rel[0], 3 * max_rel[1]);
+  EXPECT_GT(mean_rel[0], 3 * mean_rel[1]);
+  // The total activation time agrees between the schemes within the discretisation error.
+  EXPECT_NEAR(t[0][1].maxCoeff(), t[0][0].maxCoeff(), 0.015 * t[0][0].maxCoeff());
+  EXPECT_NEAR(t[0][1].maxCoeff(), ref.maxCoeff(), 0.015 * ref.maxCoeff());
 }
 
 TEST(Eikonal, SeveralSourcesAreTheMinimumOfSingleSources) {

@@ -2,6 +2,8 @@
 //  - a point source in a homogeneous anisotropic medium, T(x) = sqrt((x−x0)ᵀ D⁻¹ (x−x0)),
 //    fibres at an arbitrary angle, 0.6/0.4/0.2 m/s, on a Kuhn-split block (make_block),
 //    nodes within 2.5 edge lengths of x0 initialised with the exact time;
+//    with the plain scheme (linear interpolation of T) and the factored one (T = T0 + u,
+//    T0 the exact distance from x0 in the medium's metric, u interpolated);
 //  - a plane wave T(x) = n·x / sqrt(nᵀ D n), which linear interpolation represents
 //    exactly, so the exact local solver must reproduce it to rounding.
 #include "forward/eikonal_verification.h"
@@ -10,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace ecgtwin {
 namespace {
@@ -29,8 +32,10 @@ TetMesh block(int n, double size) {
   return make_block(o);
 }
 
-Eigen::VectorXd solve_point(const TetMesh& m, const PointSource& p, double h) {
-  return solve_eikonal(m.V, m.T, uniform_metrics(m.T.rows(), p), point_source_initial(m.V, p, 2.5 * h));
+Eigen::VectorXd solve_point(const TetMesh& m, const PointSource& p, double h, bool factored = false) {
+  const Eigen::VectorXd init = point_source_initial(m.V, p, 2.5 * h);
+  const EikonalOptions o = factored ? point_source_factored(p, init) : EikonalOptions{};
+  return solve_eikonal(m.V, m.T, uniform_metrics(m.T.rows(), p), init, o);
 }
 
 TEST(EikonalVerification, PointSourceBandsBeatFimPythonAndOverestimate) {
@@ -50,6 +55,57 @@ TEST(EikonalVerification, PointSourceBandsBeatFimPythonAndOverestimate) {
     // Linear interpolation of a convex T overestimates: the scheme never undershoots.
     EXPECT_GT(b[k].min_signed_rel, -1e-9) << "band " << b[k].lo;
   }
+}
+
+TEST(EikonalVerification, FactoredPointSourceIsWithinTwoPercentBeyond24Edges) {
+  const int n = 40; // h = 0.5 mm; the corners are 34.6 edge lengths from x0
+  const double size = 20, h = size / n;
+  const TetMesh m = block(n, size);
+  const PointSource p = oblique_source(size);
+  const Eigen::VectorXd ex = exact_point_source(m.V, p);
+  const auto f = band_errors(m.V, solve_point(m, p, h, true), ex, p.x0, h);
+  const auto plain = band_errors(m.V, solve_point(m, p, h, false), ex, p.x0, h);
+  // Measured (factored): max 0.035 / 0.019 / 0.013 / 0.0059, mean 0.0027 / 0.0020 /
+  // 0.0012 / 0.0009; plain: max 0.117 / 0.121 / 0.100 / 0.073.
+  const double max_rel[4] = {0.05, 0.03, 0.02, 0.01};
+  for (int k = 0; k < 4; ++k) {
+    ASSERT_GT(f[k].count, 100) << "band " << f[k].lo;
+    EXPECT_LT(f[k].max_rel, max_rel[k]) << "band " << f[k].lo;
+    EXPECT_LT(f[k].max_rel, plain[k].max_rel / 3) << "band " << f[k].lo;
+    EXPECT_LT(f[k].mean_rel, 0.004) << "band " << f[k].lo;
+    EXPECT_GT(f[k].min_signed_rel, -1e-9) << "band " << f[k].lo; // T0 + u with u >= 0
+  }
+  EXPECT_LT(f[3].max_rel, 0.02); // the goal beyond 24 edge lengths
+}
+
+TEST(EikonalVerification, FactoredErrorAtFixedDistanceDecreasesFasterThanPlain) {
+  // Mean relative error over nodes 4-5 mm from x0 (10 mm block), n = 16 and 32. Measured
+  // (bench/eikonal/eikonal_order): factored 0.00247 -> 0.00148 (order 0.74; 0.89 to n = 64),
+  // plain 0.0312 -> 0.0239 (order 0.39).
+  const double size = 10;
+  const PointSource p = oblique_source(size);
+  double err[2][2]; // [level][factored]
+  for (int level = 0; level < 2; ++level) {
+    const int n = 16 << level;
+    const double h = size / n;
+    const TetMesh m = block(n, size);
+    const Eigen::VectorXd ex = exact_point_source(m.V, p);
+    for (int f = 0; f < 2; ++f) {
+      const Eigen::VectorXd t = solve_point(m, p, h, f == 1);
+      double sum = 0;
+      long count = 0;
+      for (long i = 0; i < m.V.rows(); ++i) {
+        const double d = (m.V.row(i).transpose() - p.x0).norm();
+        if (d >= 4 && d < 5) sum += std::abs(t[i] - ex[i]) / ex[i], ++count;
+      }
+      ASSERT_GT(count, 10);
+      err[level][f] = sum / double(count);
+    }
+  }
+  const double order_f = std::log2(err[0][1] / err[1][1]), order_p = std::log2(err[0][0] / err[1][0]);
+  EXPECT_GT(order_f, 0.6);
+  EXPECT_GT(order_f, order_p + 0.2);
+  EXPECT_LT(err[1][1], err[1][0] / 10);
 }
 
 TEST(EikonalVerification, ErrorAtFixedDistanceDecreasesUnderRefinement) {

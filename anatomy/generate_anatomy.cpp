@@ -6,6 +6,7 @@
 #include "anatomy/mesh_labelled_domain.h"
 #include "anatomy/mesh_statistics.h"
 #include "anatomy/sites.h"
+#include "anatomy/skin_layer.h"
 #include "anatomy/transmural.h"
 #include "anatomy/wall_islands.h"
 #include "geometry/atomic_file.h"
@@ -129,17 +130,27 @@ nlohmann::json dims_json(const TorsoDims& d) {
 } // namespace
 
 AnatomyPreset preset_by_name(const std::string& name) {
-  if (name == "micro") return {"micro", 8, 70, 20, 6, 70, false, false};
-  if (name == "tiny") return {"tiny", 5.5, 60, 15, 3, 60, true, false, 1.0, 3.5};
-  if (name == "small") return {"small", 2.2, 12, 40, 1.5, 5, true, true};
-  if (name == "paper") return {"paper", 0.95, 2.7, 40, 0.5, 2.7, true, true};
-  throw UsageError("unknown preset '" + name + "' (use tiny, small or paper; micro for tests)");
+  AnatomyPreset p;
+  if (name == "micro") p = {"micro", 8, 70, 20, 6, 70, false, false};
+  else if (name == "tiny") p = {"tiny", 5.5, 60, 15, 3, 60, true, false, 1.0, 3.5};
+  else if (name == "small") p = {"small", 2.2, 12, 40, 1.5, 5, true, true};
+  else if (name == "paper") p = {"paper", 0.95, 2.7, 40, 0.5, 2.7, true, true};
+  else throw UsageError("unknown preset '" + name + "' (use tiny, small or paper; micro for tests)");
+  return p;
+}
+
+TorsoDims preset_dims(const AnatomyPreset& preset, TorsoDims d) {
+  if (preset.skin <= 0) return d;
+  d.fat += d.skin - preset.skin;
+  d.skin = preset.skin;
+  return d;
 }
 
 Anatomy generate_anatomy(const AnatomyOptions& o) {
-  const TorsoDims& d = o.dims;
+  const TorsoDims d = preset_dims(o.preset, o.dims);
   AnatomyPreset pr = o.preset;
   if (!o.heart_surface.empty() && pr.surface_heart_size > 0) pr.heart_size = pr.surface_heart_size;
+  if (!o.heart_surface.empty() && pr.surface_ramp > 0) pr.ramp = pr.surface_ramp;
   std::optional<PlacedHeart> real;
   HeartLabel heart; // empty: the analytic heart
   if (!o.heart_surface.empty()) {
@@ -160,15 +171,21 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
     double s = pr.heart_size + (pr.torso_size - pr.heart_size) * std::clamp(r / pr.ramp, 0.0, 1.0);
     if (pr.blood_growth > 0 && r < 0) {
       const double depth = real ? (heart_surface_label(*real, x) >= 2 ? -r : 0.0) : blood_depth(d, x);
-      s = std::min(2 * pr.heart_size, pr.heart_size + pr.blood_growth * std::max(0.0, depth - pr.heart_size));
+      s = std::min(pr.blood_cap * pr.heart_size, pr.heart_size + pr.blood_growth * std::max(0.0, depth - pr.heart_size));
     }
+    if (pr.boundary_size > 0 && near_torso_surface(d, x, pr.fat_prisms ? d.skin + d.fat : d.skin, 6.0))
+      s = std::min(s, pr.boundary_size);
     return pr.conforming_bone && near_bone(d, x, 4.0) ? std::min(s, pr.bone_size) : s;
   };
   mo.facet_distance = pr.facet_distance;
   mo.seed = static_cast<unsigned int>(o.seed);
   auto label = [&](const Eigen::Vector3d& x) {
     const int t = real ? label_at(d, x, pr.conforming_bone, heart) : label_at(d, x, pr.conforming_bone);
-    return (!pr.conforming_fat && (t == kFat || t == kSkin)) ? kTorso : (t == kSkin ? kFat : t);
+    // The skin is not meshed: Mesh_3's outer boundary is the skin/fat interface.
+    if (pr.skin <= 0) // the skin is the outermost tet layer of the skin+fat subdomain
+      return (!pr.conforming_fat && (t == kFat || t == kSkin)) ? kTorso : (t == kSkin ? kFat : t);
+    if (t == kSkin || (pr.fat_prisms && t == kFat)) return 0;
+    return (!pr.conforming_fat && t == kFat) ? kTorso : t;
   };
   say(o, "meshing the labelled domain with CGAL Mesh_3 (preset " + pr.name + ")");
   Anatomy out;
@@ -186,7 +203,7 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
                std::to_string(islands.removed_tets) + " tets of the small ones given to the tissue around them" +
                (islands.kept_large ? ", " + std::to_string(islands.kept_large) + " large ones kept" : ""));
 
-  // Thin parts (fat layer, ribs) by centroid if not meshed; skin = the outermost tet layer.
+  // Thin parts (fat layer, ribs) by centroid if not meshed; then the skin prism layer.
   if (!pr.conforming_fat)
     for (Eigen::Index t = 0; t < m.T.rows(); ++t)
       if (m.tag(t) == kTorso || m.tag(t) == kLungs || m.tag(t) == 8) {
@@ -194,8 +211,42 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
         if (l == kFat || l == kSkin) m.tag(t) = kFat;
       }
   if (!pr.conforming_bone) tag_bone_by_fraction(d, m);
-  const auto outer = boundary_tets(m);
-  for (Eigen::Index t : outer) m.tag(t) = kSkin;
+  std::optional<SkinLayerReport> fat_layer, skin;
+  std::optional<SliverReport> layer_sliver;
+  std::vector<Eigen::Index> outer_nodes;
+  if (pr.skin <= 0) { // the outermost tet layer
+    for (Eigen::Index t : boundary_tets(m)) {
+      m.tag(t) = kSkin;
+      for (int k = 0; k < 4; ++k) outer_nodes.push_back(m.T(t, k));
+    }
+    std::sort(outer_nodes.begin(), outer_nodes.end());
+    outer_nodes.erase(std::unique(outer_nodes.begin(), outer_nodes.end()), outer_nodes.end());
+  }
+  if (pr.skin > 0 && pr.fat_prisms) {
+    say(o, "fat: prism layer of " + std::to_string(d.fat) + " mm on the outer boundary");
+    fat_layer = add_skin_layer(
+        m, [&](const Eigen::Vector3d& p, const Eigen::Vector3d&) {
+          return torso_surface_along(d, p, torso_normal(d, p, d.skin + d.fat), d.skin);
+        }, kFat);
+  }
+  if (pr.skin > 0) {
+  say(o, "skin: prism layer of " + std::to_string(pr.skin) + " mm on the outer boundary");
+  skin = add_skin_layer(
+      m, [&](const Eigen::Vector3d& p, const Eigen::Vector3d&) {
+        return torso_surface_along(d, p, torso_normal(d, p, d.skin));
+      }, kSkin);
+  outer_nodes = skin->outer_nodes;
+  // Layer tets below the floor (wide or badly shaped surface triangles): the sliver pass
+  // again, moving interface nodes only (the outer surface, and the electrodes, stay).
+  SliverOptions layer_pass;
+  layer_pass.target_deg = 12; // as the first pass; each move changes the layer thickness locally
+  layer_pass.passes = 24;
+  layer_pass.fixed.assign(static_cast<size_t>(m.V.rows()), false);
+  for (Eigen::Index v : outer_nodes) layer_pass.fixed[static_cast<size_t>(v)] = true;
+  layer_sliver = improve_slivers(m, layer_pass);
+  say(o, "layers: min dihedral " + std::to_string(layer_sliver->min_before_deg) + " -> " +
+             std::to_string(layer_sliver->min_after_deg) + " deg");
+  }
 
   // Transmural coordinate on the wall; endocardial layer; fibres.
   const Eigen::Index nv = m.V.rows(), nt = m.T.rows();
@@ -212,8 +263,7 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
       else touches_other[v] = true;
     }
   }
-  for (Eigen::Index t : outer)
-    for (int k = 0; k < 4; ++k) skin_node[static_cast<size_t>(m.T(t, k))] = true;
+  for (Eigen::Index v : outer_nodes) skin_node[static_cast<size_t>(v)] = true;
   for (Eigen::Index v = 0; v < nv; ++v) {
     const auto i = static_cast<size_t>(v);
     if (!wall_node[i]) continue;
@@ -270,9 +320,15 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
   entry("bone", {9});
   entry("subcutaneous", {kFat, kSkin});
   entry("torso", {kTorso});
-  vols["skin"] = {{"expected", exp_ml({kSkin})}, {"measured", measured({kSkin})},
-                  {"note", "one-tet outer layer; its thickness is the local mesh size"}};
-  vols["fat"] = {{"measured", measured({kFat})}};
+  if (skin) {
+    entry("skin", {kSkin});
+    entry("fat", {kFat});
+    vols["skin"]["outer_area_times_thickness"] = skin->outer_area * pr.skin / 1000.0;
+  } else {
+    vols["skin"] = {{"expected", exp_ml({kSkin})}, {"measured", measured({kSkin})},
+                    {"note", "one-tet outer layer; its thickness is the local mesh size"}};
+    vols["fat"] = {{"measured", measured({kFat})}};
+  }
   vols["myocardium"] = {{"measured", measured({kMyo})}};
   vols["endocardium"] = {{"measured", measured({kEndo})}};
   nlohmann::json tissues;
@@ -304,7 +360,8 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
       {"preset", {{"name", pr.name}, {"heart_size", pr.heart_size}, {"torso_size", pr.torso_size},
                   {"ramp", pr.ramp}, {"bone_size", pr.bone_size}, {"facet_distance", pr.facet_distance},
                   {"conforming_fat", pr.conforming_fat}, {"conforming_bone", pr.conforming_bone},
-                  {"blood_growth", pr.blood_growth}}},
+                  {"blood_growth", pr.blood_growth}, {"blood_cap", pr.blood_cap}, {"skin", pr.skin},
+                  {"fat_prisms", pr.fat_prisms}, {"boundary_size", pr.boundary_size}}},
       {"seed", o.seed},
       {"frame", {{"x", "subject's left (right -> left)"}, {"y", "anterior (posterior -> anterior)"},
                  {"z", "superior (inferior -> superior)"}, {"origin", "torso centre"},
@@ -327,6 +384,22 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
       {"fibres", {{"helix_endo_deg", 60}, {"helix_epi_deg", -60}, {"endo_fraction", o.endo_fraction},
                   {"on_tags", {kMyo, kEndo}}, {"elsewhere", "zero vectors"}}},
   };
+  auto layer_json = [](const SkinLayerReport& r) {
+    return nlohmann::json{{"prisms", r.prisms}, {"tets", 3 * r.prisms}, {"outer_nodes", r.boundary_nodes},
+                          {"outer_area_mm2", r.outer_area}, {"inner_area_mm2", r.inner_area},
+                          {"height", {{"min", r.min_height}, {"mean", r.mean_height}, {"max", r.max_height}}},
+                          {"min_dihedral_before_pass", r.min_dihedral_deg}};
+  };
+  if (skin) {
+    nlohmann::json& sl = out.sidecar["skin_layer"];
+    sl = layer_json(*skin);
+    sl["thickness"] = pr.skin;
+    sl["method"] = "prisms from the meshed skin/fat interface to the outer surface along the analytic normal, "
+                   "3 tets each (Dompierre et al. 1999 global-index rule); then the sliver pass on interface nodes";
+    sl["sliver_pass"] = {{"min_before", layer_sliver->min_before_deg}, {"min_after", layer_sliver->min_after_deg},
+                         {"bad_after", layer_sliver->bad_after}, {"max_displacement", layer_sliver->max_displacement}};
+    if (fat_layer) out.sidecar["fat_layer"] = layer_json(*fat_layer);
+  }
   if (real) {
     nlohmann::json rot = nlohmann::json::array();
     for (int i = 0; i < 3; ++i) rot.push_back(xyz(real->rotation.row(i).transpose()));

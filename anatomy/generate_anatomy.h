@@ -23,12 +23,29 @@ struct AnatomyPreset {
   double bone_size = 50;      ///< upper bound within 4 mm of bone
   bool conforming_fat = true;  ///< fat layer meshed as a subdomain (else tagged by tet centroid)
   bool conforming_bone = true; ///< bones meshed as subdomains (else tagged by tet centroid)
-  double blood_growth = 0;     ///< size growth per mm of depth beyond heart_size inside the blood pools (cap 2x)
+  double blood_growth = 0;     ///< size growth per mm of depth beyond heart_size inside the blood pools
   double surface_heart_size = 0; ///< heart_size with --heart-surface (thinner real walls); 0 = heart_size
+  double surface_ramp = 0;     ///< ramp with --heart-surface; 0 = ramp
+  /// Skin thickness, mm: > 0 makes the skin a prism layer (skin_layer.h) extruded from
+  /// the meshed skin/fat interface to the outer surface; 0 (every preset's default, see
+  /// docs/anatomy.md) keeps the skin as the outermost tet layer of the skin+fat subdomain.
+  double skin = 0;
+  /// The fat as a second prism layer (from the fat/torso interface to the skin) instead
+  /// of a Mesh_3 subdomain: far fewer tets on coarse presets (tiny).
+  bool fat_prisms = false;
+  /// Size bound (mm) within 6 mm of Mesh_3's outer boundary (the skin/fat or fat/torso
+  /// interface), where the prism layers are extruded: bounds their triangles, and so the
+  /// skin thickness that keeps 10 deg; 0 = none.
+  double boundary_size = 0;
+  double blood_cap = 2;        ///< the blood-pool size is at most blood_cap x heart_size
 };
 
 /// "micro" (tests only), "tiny", "small", "paper"; throws UsageError otherwise.
 AnatomyPreset preset_by_name(const std::string& name);
+
+/// The dimensions a preset is generated with: if preset.skin > 0, `d` with skin =
+/// preset.skin and the fat thickness changed so that skin + fat keeps its thickness.
+TorsoDims preset_dims(const AnatomyPreset& preset, TorsoDims d);
 
 struct AnatomyOptions {
   AnatomyPreset preset = preset_by_name("tiny");

@@ -54,6 +54,7 @@ SliverReport improve_slivers(TetMesh& m, const SliverOptions& o) {
       if (q[static_cast<size_t>(t)] >= o.target_deg) continue;
       for (int k = 0; k < 4; ++k) {
         const int v = m.T(t, k);
+        if (!o.fixed.empty() && o.fixed[static_cast<size_t>(v)]) continue;
         auto& bud = budget[static_cast<size_t>(v)];
         if (bud < 0) { // shortest incident edge, computed once on the original mesh
           double e = 1e300;

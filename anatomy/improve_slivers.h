@@ -7,12 +7,15 @@
 /// total, so interfaces move by a fraction of the local mesh size.
 #include "geometry/mesh.h"
 
+#include <vector>
+
 namespace ecgtwin::anatomy {
 
 struct SliverOptions {
   double target_deg = 12;  ///< tets below this minimum dihedral angle are worked on
   int passes = 12;         ///< sweeps over the bad tets
   double max_move = 0.35;  ///< total displacement bound, fraction of the shortest edge
+  std::vector<bool> fixed; ///< per node: never moved (empty: every node may move)
 };
 
 struct SliverReport {

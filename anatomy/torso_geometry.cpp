@@ -220,4 +220,27 @@ Eigen::Vector3d anterior_skin_point(const TorsoDims& d, double x, double z) {
   return {x, d.b * std::sqrt(rest), z};
 }
 
+bool near_torso_surface(const TorsoDims& d, const Eigen::Vector3d& x, double inset, double margin) {
+  return torso_value(d, x, inset + margin) >= 0;
+}
+
+Eigen::Vector3d torso_normal(const TorsoDims& d, const Eigen::Vector3d& x, double inset) {
+  const double a = d.a - inset, b = d.b - inset, c = d.c - inset;
+  const Eigen::Vector3d g(2 * x.x() / (a * a), 2 * x.y() / (b * b),
+                          kTorsoPower * std::pow(x.z() / c, kTorsoPower - 1) / c);
+  return g.normalized();
+}
+
+Eigen::Vector3d torso_surface_along(const TorsoDims& d, const Eigen::Vector3d& p, const Eigen::Vector3d& n,
+                                    double inset) {
+  double lo = 0, hi = std::max(1.0, 2 * d.skin);
+  for (int i = 0; i < 60 && torso_value(d, p + hi * n, inset) < 0; ++i) hi *= 2;
+  if (torso_value(d, p + lo * n, inset) >= 0) return p;
+  for (int i = 0; i < 80; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (torso_value(d, p + mid * n, inset) < 0 ? lo : hi) = mid;
+  }
+  return p + hi * n;
+}
+
 } // namespace ecgtwin::anatomy

@@ -88,5 +88,16 @@ void check_heart_fits(const TorsoDims& d, double h, const HeartLabel& heart, con
 Eigen::Vector3d skin_point(const TorsoDims& d, double azimuth_rad, double z);
 /// Point on the anterior skin surface (y > 0) at given x and z.
 Eigen::Vector3d anterior_skin_point(const TorsoDims& d, double x, double z);
+/// The first point p + s n (s >= 0, n unit) on or outside the torso surface shrunk by
+/// `inset` mm (0: the outer skin; d.skin: the skin/fat interface), by bisection to
+/// double precision; p itself if p is not inside. For the prism layers (skin_layer.h).
+/// True if x lies outside the torso surface shrunk by inset + margin mm (within about
+/// `margin` of the surface shrunk by `inset`, or beyond it); sizing.
+bool near_torso_surface(const TorsoDims& d, const Eigen::Vector3d& x, double inset, double margin);
+/// Outward unit normal at x of the torso surface shrunk by `inset` mm (the gradient of
+/// its implicit function, also defined off the surface).
+Eigen::Vector3d torso_normal(const TorsoDims& d, const Eigen::Vector3d& x, double inset);
+Eigen::Vector3d torso_surface_along(const TorsoDims& d, const Eigen::Vector3d& p, const Eigen::Vector3d& n,
+                                    double inset = 0);
 
 } // namespace ecgtwin::anatomy

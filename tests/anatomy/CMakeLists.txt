@@ -1,5 +1,5 @@
 # The sample anatomy (issue 3): generator, Laplace/fibre verification, sidecars, CLI.
-ecgtwin_add_gtest(anatomy_unit SOURCES anatomy_test.cpp transmural_test.cpp wall_islands_test.cpp
+ecgtwin_add_gtest(anatomy_unit SOURCES anatomy_test.cpp transmural_test.cpp wall_islands_test.cpp skin_layer_test.cpp
   LIBS ecgtwin::anatomy)
 ecgtwin_add_python_test(NAME anatomy_deterministic SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/deterministic.py)
 ecgtwin_add_cli_test(NAME anatomy_unknown_preset ARGS anatomy --preset huge -o m.vtu EXIT 2
@@ -9,3 +9,5 @@ ecgtwin_add_cli_test(NAME anatomy_heart_too_big ARGS anatomy --preset micro --he
 ecgtwin_add_cli_test(NAME anatomy_no_output ARGS anatomy --preset micro EXIT 2)
 # --heart-surface with the real Cobiveco heart (skips without ../shared/data) and bad surfaces.
 ecgtwin_add_python_test(NAME anatomy_real_heart SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/real_heart.py)
+ecgtwin_add_cli_test(NAME anatomy_fat_prisms_needs_skin ARGS anatomy --preset micro --fat-prisms -o m.vtu
+  EXIT 2 STDERR_REGEX "need --skin-thickness" ABSENT m.vtu m.json)

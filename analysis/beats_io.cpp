@@ -40,6 +40,7 @@ nlohmann::json beats_summary(const BeatAnalysis& a) {
     j["baseline"] = nullptr;
   }
   j["reference_lead"] = e.leads[a.peaks.reference_lead];
+  j["r_fiducial"] = a.peaks.fiducial == RFiducial::dominant ? "dominant" : "r_wave";
   json beats = json::array();
   std::vector<bool> used(a.peaks.beats.size(), false);
   for (long b : a.used_beats) used[b] = true;

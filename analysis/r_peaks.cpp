@@ -169,11 +169,31 @@ long refine(const Eigen::Ref<const Eigen::VectorXd>& x, long a, long b, double m
   return largest_local_max(x, a, b);
 }
 
+// The level of x just before a QRS extent starting at a: the mean of its flattest (least
+// max - min) window of w samples among those starting in [a - span, a - w]; x(a) if none fits.
+double pre_qrs_level(const Eigen::Ref<const Eigen::VectorXd>& x, long a, long w, long span) {
+  double best = -1, level = x(a);
+  for (long s = std::max(0L, a - span); s + w <= a; ++s) {
+    const auto seg = x.segment(s, w);
+    const double range = seg.maxCoeff() - seg.minCoeff();
+    if (best < 0 || range < best) best = range, level = seg.mean();
+  }
+  return level;
+}
+
+// The sample of largest |x - level| in [a, b] (the first of equals).
+long dominant_deflection(const Eigen::Ref<const Eigen::VectorXd>& x, long a, long b, double level) {
+  Eigen::Index k;
+  (x.segment(a, b - a + 1).array() - level).abs().maxCoeff(&k);
+  return a + k;
+}
+
 } // namespace
 
 RPeaks detect_r_peaks(const Ecg& ecg, const std::vector<bool>& usable, const RPeakOptions& o) {
   if (static_cast<long>(usable.size()) != ecg.mv.cols()) throw UsageError("detect_r_peaks: one usable flag per lead");
   RPeaks r;
+  r.fiducial = o.fiducial;
   const long n = ecg.samples(), nl = ecg.mv.cols();
   if (n < 3 || std::none_of(usable.begin(), usable.end(), [](bool b) { return b; })) {
     r.lead_r.resize(0, nl);
@@ -205,6 +225,8 @@ RPeaks detect_r_peaks(const Ecg& ecg, const std::vector<bool>& usable, const RPe
     qa[b] = std::max(a, on - margin);
     qb[b] = std::min(c, off + margin);
   }
+  // Pre-QRS level for the dominant fiducial: the flattest 20 ms in the 100 ms before the extent.
+  const long iso_w = std::max(1L, std::lround(0.020 * ecg.fs_hz)), iso_span = std::lround(0.100 * ecg.fs_hz);
   r.lead_r = Eigen::MatrixXi::Constant(nb, nl, -1);
   Eigen::VectorXd prominence = Eigen::VectorXd::Constant(nl, -1.0);
   for (long j = 0; j < nl; ++j) {
@@ -213,6 +235,13 @@ RPeaks detect_r_peaks(const Ecg& ecg, const std::vector<bool>& usable, const RPe
     std::vector<double> prom;
     for (long b = 0; b < nb; ++b) {
       const long a = qa[b], c = qb[b];
+      if (o.fiducial == RFiducial::dominant) {
+        const double level = pre_qrs_level(x, a, iso_w, iso_span);
+        const long p = dominant_deflection(x, a, c, level);
+        r.lead_r(b, j) = static_cast<int>(p);
+        prom.push_back(std::abs(x(p) - level));
+        continue;
+      }
       const double med = percentile(x.data() + a, c - a + 1, 0.5, scratch);
       const long p = refine(x, a, c, med);
       r.lead_r(b, j) = static_cast<int>(p);

@@ -8,6 +8,7 @@
 #include "geometry/errors.h"
 
 #include <iostream>
+#include <map>
 
 namespace ecgtwin::cli {
 
@@ -37,6 +38,11 @@ void verb_beats(CLI::App& app) {
   sub->add_option("--after", opt->after_ms, "Beat window after the R, ms")->check(CLI::NonNegativeNumber)->capture_default_str();
   sub->add_flag("--no-baseline", [opt](std::int64_t) { opt->baseline = false; },
                 "Do not subtract each beat's isoelectric (PR-segment) level");
+  const std::map<std::string, analysis::RFiducial> fiducials{{"r", analysis::RFiducial::r_wave},
+                                                             {"dominant", analysis::RFiducial::dominant}};
+  sub->add_option("--fiducial", opt->peaks.fiducial,
+                  "Each lead's R: r = apex of the positive R/r wave (LUDB's rule), dominant = largest |deflection|")
+      ->transform(CLI::CheckedTransformer(fiducials, CLI::ignore_case))->default_str("r");
   sub->add_option("--reference-lead", opt->reference_lead, "Lead whose R times the beats (default: the most prominent R)");
   sub->callback([c, in, opt, x] {
     const analysis::Ecg raw = analysis::read_ecg(*in);

@@ -1,4 +1,4 @@
-// bench_rpeaks RECORD [--repeat N] [--lead NAME]: runs the study filter and the fused R
+// bench_rpeaks RECORD [--repeat N] [--lead NAME] [--fiducial r|dominant]: runs the study filter and the fused R
 // detector of ecgtwin::analysis on a record, N times, and prints JSON: the per-lead R
 // samples and the mean wall time per call of filtering and of detection (ms), also per lead.
 // With --lead only that lead is read, filtered and used for detection (a single-lead run:
@@ -18,14 +18,16 @@ using namespace ecgtwin::analysis;
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: bench_rpeaks RECORD [--repeat N] [--lead NAME]\n";
+    std::cerr << "usage: bench_rpeaks RECORD [--repeat N] [--lead NAME] [--fiducial r|dominant]\n";
     return 2;
   }
   int repeat = 20;
   std::string lead;
+  RPeakOptions popt;
   for (int i = 2; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--repeat")) repeat = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--lead")) lead = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--fiducial")) popt.fiducial = std::strcmp(argv[i + 1], "dominant") ? RFiducial::r_wave : RFiducial::dominant;
   }
   try {
     Ecg raw = standard_12_leads(read_ecg(argv[1]));
@@ -52,7 +54,7 @@ int main(int argc, char** argv) {
     for (int k = 0; k < repeat; ++k) f = filter_ecg(raw, sos);
     const auto t1 = clock::now();
     const double c1 = cpu();
-    for (int k = 0; k < repeat; ++k) r = detect_r_peaks(f, usable, {});
+    for (int k = 0; k < repeat; ++k) r = detect_r_peaks(f, usable, popt);
     const auto t2 = clock::now();
     const double c2 = cpu();
     const double filt = std::chrono::duration<double, std::milli>(t1 - t0).count() / repeat;
@@ -74,6 +76,7 @@ int main(int argc, char** argv) {
     j["detect_ms_per_lead"] = det / nused;
     j["beats"] = r.beats;
     j["strength"] = r.strength;
+    j["fiducial"] = popt.fiducial == RFiducial::dominant ? "dominant" : "r_wave";
     j["reference_lead"] = r.reference_lead >= 0 ? raw.leads[r.reference_lead] : "";
     for (long l = 0; l < nl; ++l) {
       std::vector<int> v;

@@ -57,6 +57,7 @@ TEST(AnalysisRealRecords, LudbManualAnnotations) {
   EXPECT_TRUE(a.warnings.empty());
   const char* ext[12] = {"i", "ii", "iii", "avr", "avl", "avf", "v1", "v2", "v3", "v4", "v5", "v6"};
   Score total;
+  int off = 0; // annotations with no detection within 10 ms
   for (int j = 0; j < 12; ++j) {
     std::vector<long> ann, det;
     for (const auto& an : read_wfdb_annotations(dir + "ludb-ecg." + ext[j]))
@@ -64,6 +65,19 @@ TEST(AnalysisRealRecords, LudbManualAnnotations) {
     ASSERT_GE(ann.size(), 5u) << ext[j];
     for (long b = 0; b < a.peaks.lead_r.rows(); ++b) det.push_back(a.peaks.lead_r(b, j));
     const Score s = score(det, ann, 25 /* 50 ms */, 5 /* 10 ms */);
+    // Each annotation farther than 10 ms from every detection: it must be the one known
+    // inconsistency (docs/analysis.md): in lead III, annotated on the S nadir (filtered
+    // signal below -0.5 mV) while our R is the positive r wave just before it.
+    for (long t : ann) {
+      long near = det.front();
+      for (long d : det) if (std::abs(d - t) < std::abs(near - t)) near = d;
+      if (std::abs(near - t) <= 5) continue;
+      ++off;
+      EXPECT_EQ(j, 2) << ext[j] << " annotation " << t << ": nearest R " << near;
+      EXPECT_LT(a.filtered.mv(t, j), -0.5) << "annotation " << t << " is not on the S";
+      EXPECT_GT(a.filtered.mv(near, j), 0.0) << "R " << near << " is not on the r wave";
+      EXPECT_LT(t - near, 15) << "R " << near << " is not the r just before the S at " << t;
+    }
     if (j == 1) {
       EXPECT_EQ(s.within, s.annotated) << "lead II: every beat within 10 ms";
     }
@@ -78,6 +92,7 @@ TEST(AnalysisRealRecords, LudbManualAnnotations) {
   // Positions within 10 ms: all but the first beat of lead III, whose annotation marks the
   // negative deflection where the other five mark the positive r wave.
   EXPECT_GE(total.within, total.annotated - 1);
+  EXPECT_LE(off, 1);
 }
 
 TEST(AnalysisRealRecords, Ptb1kHz) {

@@ -58,6 +58,21 @@ rng = np.random.default_rng(3)
 code, _, err = run("beats", write_wfdb("noise", 0.05 * rng.standard_normal(x.shape), fs))
 expect(code == 1 and one_line(err, "no detectable beat"), "white noise -> 1: " + err.strip())
 
+# --- the fiducial rule: a bad value is a usage error; the rule is in the JSON -------------
+code, _, err = run("beats", "ok.hea", "--fiducial", "peak")
+expect(code == 2, "--fiducial peak -> 2")
+code, out, _ = run("beats", "ok.hea", "--fiducial", "dominant", "--json", "-q")
+jd = json.loads(out) if code == 0 else {}
+expect(code == 0 and jd.get("r_fiducial") == "dominant", "--fiducial dominant -> r_fiducial dominant")
+code, out, _ = run("beats", "ok.hea", "--json", "-q")
+jr = json.loads(out) if code == 0 else {}
+# synthetic.py's aVR is a pure negative (QS) Gaussian: its dominant fiducial is the nadir at
+# the QRS centre, i.e. the beat's sample; the upright leads are the same under both rules.
+expect(code == 0 and jr.get("r_fiducial") == "r_wave" and jd and
+       jr["lead_r_samples"]["II"] == jd["lead_r_samples"]["II"] and
+       all(abs(a - b) <= 1 for a, b in zip(jd["lead_r_samples"]["aVR"], [x["sample"] for x in jd["beats"]])),
+       "default r_wave; II identical under both rules; dominant aVR on the QS nadir")
+
 # --- outputs ---------------------------------------------------------------------------
 code, out, err = run("beats", "ok.hea", "-o", "ok.json", "--mean", "mean.csv", "--median", "median.csv",
                      "--envelope", "env.csv", "--matrix", "matrix.csv", "-q")

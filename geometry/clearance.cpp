@@ -4,6 +4,7 @@
 #include "geometry/atomic_file.h"
 #include "geometry/boundary.h"
 #include "geometry/errors.h"
+#include "geometry/io/read_mesh.h"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 
@@ -68,6 +70,20 @@ HaloSphere read_halo(const std::string& path) {
   if (!h.centre.allFinite() || !(h.radius > 0) || !std::isfinite(h.radius))
     throw FormatError(path, "the halo needs a finite centre and a positive radius");
   return h;
+}
+
+std::shared_ptr<const SurfaceMesh> read_halo_surface(const std::string& path) {
+  const nlohmann::json j = read_json(path);
+  if (!j.is_object() || !j.contains("boundary")) return nullptr;
+  const auto& b = j["boundary"];
+  if (!b.is_object() || !b.contains("file") || !b["file"].is_string())
+    throw FormatError(path, "\"boundary\" must be an object with a \"file\" string");
+  const std::string file = (std::filesystem::path(path).parent_path() / b["file"].get<std::string>()).string();
+  auto s = std::make_shared<SurfaceMesh>(read_surface(file));
+  if (s->F.rows() == 0) throw FormatError(file, "the halo boundary has no triangles");
+  const SurfaceCheck k = check_surface(s->V, s->F, 1);
+  if (!k.closed()) throw FormatError(file, "the halo boundary is not a closed surface");
+  return s;
 }
 
 Tris heart_surface(const TetMesh& heart, const TagTable& table) {
@@ -227,6 +243,28 @@ Clearance ObstacleTree::query(const Points& V, const Tris& F) const {
   return c;
 }
 
+bool ObstacleTree::contains(const Eigen::Vector3d& p) const {
+  // Directions with irrational-looking components: a ray through an edge or a vertex of
+  // the surface (which would be counted twice) is very unlikely for all three.
+  static const double dirs[3][3] = {{0.5773502691896258, 0.3141592653589793, 0.7536563113}, {-0.2718281828, 0.9142135623, -0.3010299957},
+                                    {0.1234567891, -0.4142135623, -0.9013878188}};
+  const K::Point_3 o(p.x(), p.y(), p.z());
+  int in = 0;
+  for (const auto& d : dirs) {
+    const K::Ray_3 ray(o, K::Vector_3(d[0], d[1], d[2]));
+    in += int(impl_->tree.number_of_intersected_primitives(ray) % 2);
+  }
+  return in >= 2;
+}
+
+Clearance inside_clearance(const ObstacleTree& boundary, const Points& V, const Tris& F) {
+  Clearance c = boundary.query(V, F);
+  const bool crossed = c.distance == 0;
+  c.obstacle = crossed ? "halo boundary (crossed)" : "halo boundary";
+  if (!crossed && !boundary.contains(V.row(F(0, 0)).transpose())) c.distance = -c.distance, c.obstacle = "halo boundary (outside it)";
+  return c;
+}
+
 Eigen::Vector3d parse_point(const std::string& text, const std::string& what) {
   Eigen::Vector3d p;
   size_t at = 0;
@@ -251,7 +289,12 @@ ClearanceCheck::ClearanceCheck(const TetMesh& heart, const TagTable& table, cons
   minimum_ = o.minimum >= 0 ? o.minimum : 2.0 * mean_edge_length(V_, F_);
   if (!std::isfinite(minimum_)) throw UsageError("--clearance must be a finite number");
   char b[160];
-  if (o.use_halo) {
+  if (o.use_halo && o.halo_surface) {
+    tree_ = std::make_shared<ObstacleTree>(*o.halo_surface, TagTable{});
+    inside_ = true;
+    std::snprintf(b, sizeof b, "halo boundary (%ld triangles)", long(o.halo_surface->F.rows()));
+    against_ = b;
+  } else if (o.use_halo) {
     if (!(o.halo.radius > 0) || !std::isfinite(o.halo.radius) || !o.halo.centre.allFinite())
       throw UsageError("the halo needs a finite centre and a positive radius");
     halo_ = true;
@@ -273,6 +316,7 @@ Clearance ClearanceCheck::measure(const Eigen::Matrix4d& M) const {
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, V_.rows(), 8192), [&](const auto& r) {
     for (Eigen::Index i = r.begin(); i != r.end(); ++i) W.row(i) = (L * V_.row(i).transpose() + t).transpose();
   });
+  if (inside_) return inside_clearance(*tree_, W, F_);
   return halo_ ? halo_clearance(W, F_, sphere_) : tree_->query(W, F_);
 }
 

@@ -17,6 +17,13 @@ struct HaloSphere {
 /// Reads halo.json ("centre" or "center", "radius"); FormatError naming file and key.
 HaloSphere read_halo(const std::string& path);
 
+/// The halo boundary surface named by halo.json ("boundary": {"file": F}, F relative to
+/// halo.json's folder; written by `ecgtwin halo`): the closed triangle surface that the
+/// moved heart must stay inside. nullptr for a halo.json without "boundary" (a plain
+/// sphere, checked with halo_clearance). FormatError naming the file if it is unreadable
+/// or not a closed surface.
+std::shared_ptr<const SurfaceMesh> read_halo_surface(const std::string& path);
+
 /// The closest approach found by a clearance query.
 struct Clearance {
   double distance = 0;            ///< mm; ≤ 0 when the heart touches or crosses the obstacle
@@ -56,6 +63,9 @@ public:
   /// (parallel, deterministic); 0 if a triangle of F intersects an obstacle triangle.
   /// A heart wholly inside an organ without touching its surface is not detected.
   Clearance query(const Points& V, const Tris& F) const;
+  /// Whether p is inside the closed obstacle surface (parity of ray crossings, majority
+  /// of three fixed directions).
+  bool contains(const Eigen::Vector3d& p) const;
   long size() const;
 
 private:
@@ -63,14 +73,22 @@ private:
   std::unique_ptr<Impl> impl_;
 };
 
+/// Clearance of the surface (V, F) inside a closed halo boundary (`boundary`, a tree over
+/// its triangles): the minimum distance from F's vertices to the boundary triangles, 0 if
+/// a triangle of F crosses one, and minus the distance if F lies outside the boundary
+/// (tested at F's first vertex). obstacle = "halo boundary" (+ " (crossed)"/" (outside)").
+Clearance inside_clearance(const ObstacleTree& boundary, const Points& V, const Tris& F);
+
 /// "x,y,z" → a point (mm); UsageError naming `what` unless three finite numbers.
 Eigen::Vector3d parse_point(const std::string& text, const std::string& what);
 
-/// What a moved heart is checked against: the halo sphere if `halo` is set, else the
+/// What a moved heart is checked against: the halo boundary surface if `use_halo` and
+/// `halo_surface` are set (inside_clearance), the halo sphere if only `halo` is, else the
 /// obstacle surfaces of `against` (a whole model), else nothing.
 struct ClearanceOptions {
   bool use_halo = false;
   HaloSphere halo;
+  std::shared_ptr<const SurfaceMesh> halo_surface; ///< read_halo_surface; null: the sphere
   const TetMesh* against = nullptr; ///< not owned; used during construction only
   double minimum = -1;              ///< mm; < 0: twice the heart surface's mean edge length
 };
@@ -93,6 +111,7 @@ private:
   bool halo_ = false;
   HaloSphere sphere_;
   std::shared_ptr<ObstacleTree> tree_;
+  bool inside_ = false; ///< tree_ is a closed halo boundary (inside_clearance)
   double minimum_ = 0;
   std::string against_;
 };

@@ -23,6 +23,7 @@ RegionMesh gmsh_fill(const Points& P, const Tris& outside, const std::vector<Tri
   gmsh::option::setNumber("Mesh.MaxNumThreads3D", 1);
   gmsh::option::setNumber("Mesh.Algorithm3D", o.algorithm);
   gmsh::option::setNumber("Mesh.Optimize", o.optimize ? 1 : 0);
+  for (const auto& [name, value] : o.set) gmsh::option::setNumber(name, value);
   gmsh::model::add("region");
   std::vector<const Tris*> surfaces{&outside};
   for (const auto& h : holes) surfaces.push_back(&h);

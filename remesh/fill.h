@@ -5,6 +5,7 @@
 #include "geometry/mesh.h"
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ecgtwin {
@@ -13,6 +14,8 @@ struct FillOptions {
   int algorithm = 1;       ///< Gmsh Mesh.Algorithm3D: 1 Delaunay (default), 10 HXT, 4 Frontal
   bool optimize = true;    ///< Gmsh's tet optimiser (Mesh.Optimize)
   double seconds = 60;     ///< wall-clock bound of the Gmsh run (in a child process)
+  /// Further Gmsh options set before meshing (name, value), e.g. {"Mesh.OptimizeNetgen", 1}.
+  std::vector<std::pair<std::string, double>> set;
 };
 
 /// A region mesh: points = the input points (same ids, same coordinates) followed by new

@@ -1,12 +1,14 @@
 #pragma once
 /// `ecgtwin halo`: the ball around the heart, and the split of a model into the outer part
-/// (cells outside the ball, plus a conforming layer that ends on a clean triangulated
-/// sphere), the heart, and the halo region in between (docs/remesh.md). Units: mm, deg.
+/// (the model's cells outside the halo, unchanged), the heart, and the halo region between
+/// them: the model's cells with a point in the ball and whose tissue is not kept
+/// (skin and fat by default), cleaned so that its boundary is a closed 2-manifold without
+/// thin notches (remesh/carve.h). The halo may thus leave the torso where the ball does:
+/// its boundary is then the kept tissues' inner surface (docs/remesh.md). Units: mm, deg.
 #include "geometry/clearance.h"
 #include "geometry/mesh.h"
-#include "geometry/mesh_quality.h"
 #include "geometry/tag_table.h"
-#include "remesh/fill.h"
+#include "remesh/carve.h"
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -15,19 +17,18 @@
 namespace ecgtwin {
 
 struct HaloOptions {
-  double radius = 0;            ///< mm; > 0: the sphere radius given, else chosen (below)
+  double radius = 0;            ///< mm; > 0: the ball radius given, else chosen (below)
   double max_translation = 30;  ///< mm, largest translation of the study
   double max_rotation = 10;     ///< deg, largest rotation (about axes through the LV centre)
   double max_scale = 1.1;       ///< largest scaling factor about the centre of mass
   double margin = 5;            ///< mm added to the needed radius
   double clearance = -1;        ///< mm; < 0: twice the heart surface's mean edge length
-  /// The carve: non-heart cells with a vertex closer than radius + gap·h to the centre are
-  /// cut (h = the sphere's edge length); the layer between them and the sphere is meshed.
-  double gap = 0.5;
-  FillOptions fill;             ///< the layer's Gmsh run
+  /// Tissues (names or tags of the table) that never become halo tissue.
+  std::vector<std::string> keep_tissues{"skin", "fat"};
+  CarveOptions carve;           ///< the cleaning of the carved region
 };
 
-/// A tissue the ball cuts: its cells inside the carve become halo tissue.
+/// A tissue whose cells become halo tissue.
 struct HaloCut {
   int tag = 0;
   std::string tissue;  ///< "" if the table does not name the tag
@@ -35,47 +36,49 @@ struct HaloCut {
   double volume = 0;   ///< mm³
 };
 
-/// The parts of a model. Point/cell parents are model ids, -1 for what the layer added.
+/// The parts of a model; parents are model ids.
 struct HaloParts {
   TetMesh outer, heart;
   Eigen::VectorXi outer_point_parent, outer_cell_parent;
   Eigen::VectorXi heart_point_parent, heart_cell_parent;
-  Eigen::VectorXi sphere_points;    ///< outer point ids of the sphere's vertices
-  Tris sphere_triangles;            ///< in outer point ids
-  HaloSphere sphere;                ///< centre and inscribed radius (the clearance sphere)
-  double vertex_radius = 0;         ///< the sphere vertices' distance to the centre, mm
-  double carve_radius = 0, sphere_edge = 0, clearance = 0, needed_radius = 0;
+  SurfaceMesh boundary;             ///< the halo boundary: outer points (point_data "outer_id"), faces out of the halo
+  Eigen::VectorXi boundary_points;  ///< outer id of each boundary point
+  HaloSphere ball;                  ///< centre (heart centre of mass) and radius of the ball, mm
+  double clearance = 0, needed_radius = 0, boundary_edge = 0;
   double heart_radius = 0, lv_offset = 0; ///< heart extent from the centre; |LV centre − centre|
+  Clearance reference;              ///< the unmoved heart against the boundary
   std::string why;                  ///< how the radius was chosen
-  std::vector<HaloCut> cut;
+  std::vector<HaloCut> cut;         ///< tissues that become halo tissue
+  std::vector<int> kept_tags;
   int halo_tag = 0;
-  QualitySummary layer_quality;     ///< of the conforming layer's tets
-  long layer_tets = 0;
+  long halo_cells = 0;              ///< model cells that become halo (cut)
+  CarveStats carve;
 };
 
 /// Splits `model` (tags named by `table`, which must have "halo"). Throws UsageError for
-/// bad options, AlgorithmError if the ball does not fit inside the model (naming the
-/// radius that would), if the heart is within the clearance of the sphere, or if the
-/// layer cannot be meshed.
+/// bad options, AlgorithmError if the halo cannot be cleaned (carve.h), or if the unmoved
+/// heart is within the clearance of the halo boundary.
 HaloParts carve_halo(const TetMesh& model, const TagTable& table, const HaloOptions& options);
 
 /// Writes DIR/outer.vtu, heart.vtu, the index maps (.nod/.eidx: int32 little-endian,
-/// meshtool style, -1 for added points/cells), sphere.nod, and DIR/halo.json (returned).
+/// meshtool style), boundary.vtp (the halo boundary, point_data "outer_id"), and
+/// DIR/halo.json (returned).
 nlohmann::ordered_json write_halo(const std::string& dir, const HaloParts& parts,
                                   const std::string& model_path, const TagTable& table);
 
 /// What `ecgtwin remesh` reads back from a halo directory.
 struct HaloDir {
   std::string json_path;
-  TetMesh outer, heart;          ///< heart = the reference heart (its connectivity)
-  Eigen::VectorXi sphere_points; ///< outer ids
-  Tris sphere_triangles;         ///< outer ids
-  HaloSphere sphere;
-  double clearance = 0, sphere_edge = 0;
+  TetMesh outer, heart;            ///< heart = the reference heart (its connectivity)
+  SurfaceMesh boundary;            ///< the halo boundary (boundary.vtp)
+  Eigen::VectorXi boundary_points; ///< outer id of each boundary point
+  Tris boundary_triangles;         ///< in outer ids
+  HaloSphere ball;
+  double clearance = 0, boundary_edge = 0;
   int halo_tag = 0;
 };
-/// Reads halo.json and the files it names (relative to its folder). FormatError naming
-/// the file and key.
+/// Reads halo.json and the files it names (relative to its folder); checks that the
+/// boundary's points are outer points bit for bit. FormatError naming the file and key.
 HaloDir read_halo_dir(const std::string& halo_json);
 
 } // namespace ecgtwin

@@ -2,14 +2,12 @@
 #include "remesh/halo.h"
 
 #include "geometry/atomic_file.h"
-#include "geometry/boundary.h"
 #include "geometry/errors.h"
 #include "geometry/io/read_mesh.h"
 #include "geometry/json_file.h"
 #include "geometry/submesh.h"
-#include "remesh/remesh.h"
 
-#include <algorithm>
+#include <cstring>
 #include <filesystem>
 
 namespace ecgtwin {
@@ -25,35 +23,42 @@ nlohmann::ordered_json write_halo(const std::string& dir, const HaloParts& p, co
   if (ec) throw IoError(dir + ": cannot create the folder: " + ec.message());
   write_mesh(join(dir, "outer.vtu"), p.outer);
   write_mesh(join(dir, "heart.vtu"), p.heart);
+  write_surface(join(dir, "boundary.vtp"), p.boundary);
   write_index_map(join(dir, "outer.nod"), p.outer_point_parent);
   write_index_map(join(dir, "outer.eidx"), p.outer_cell_parent);
   write_index_map(join(dir, "heart.nod"), p.heart_point_parent);
   write_index_map(join(dir, "heart.eidx"), p.heart_cell_parent);
-  write_index_map(join(dir, "sphere.nod"), p.sphere_points);
   nlohmann::ordered_json j;
   j["units"] = {{"length", "mm"}, {"volume", "mm^3"}, {"angle", "deg"}};
-  j["centre"] = {p.sphere.centre.x(), p.sphere.centre.y(), p.sphere.centre.z()};
-  j["radius"] = p.sphere.radius;
+  j["centre"] = {p.ball.centre.x(), p.ball.centre.y(), p.ball.centre.z()};
+  j["radius"] = p.ball.radius;
   j["clearance"] = p.clearance;
-  j["radius_choice"] = {{"vertex_radius", p.vertex_radius}, {"inscribed_radius", p.sphere.radius},
-                        {"needed_for_study", p.needed_radius}, {"heart_extent", p.heart_radius},
+  j["radius_choice"] = {{"radius", p.ball.radius}, {"needed_for_study", p.needed_radius}, {"heart_extent", p.heart_radius},
                         {"lv_offset", p.lv_offset}, {"why", p.why}};
-  j["sphere"] = {{"points", p.sphere_points.size()}, {"triangles", p.sphere_triangles.rows()},
-                 {"mean_edge", p.sphere_edge}, {"point_map", "sphere.nod"}};
-  j["carve_radius"] = p.carve_radius;
+  j["boundary"] = {{"file", "boundary.vtp"}, {"points", p.boundary.V.rows()}, {"triangles", p.boundary.F.rows()},
+                   {"mean_edge", p.boundary_edge}, {"orientation", "out of the halo"},
+                   {"point_ids", "point_data outer_id: the outer.vtu point of each boundary point"}};
+  j["reference_clearance"] = {{"distance", p.reference.distance},
+                              {"heart_point", {p.reference.heart_point.x(), p.reference.heart_point.y(), p.reference.heart_point.z()}},
+                              {"boundary_point", {p.reference.obstacle_point.x(), p.reference.obstacle_point.y(), p.reference.obstacle_point.z()}}};
+  nlohmann::ordered_json kept = nlohmann::ordered_json::array();
+  for (int t : p.kept_tags) kept.push_back({{"tag", t}, {"tissue", table.name_of(t)}});
+  j["kept_tissues"] = kept;
   nlohmann::ordered_json cut = nlohmann::ordered_json::array();
   for (const auto& c : p.cut) cut.push_back({{"tag", c.tag}, {"tissue", c.tissue}, {"cells", c.cells}, {"volume", c.volume}});
-  j["cut_tissues"] = cut;
+  j["halo_tissues"] = cut;
+  j["carve"] = {{"rule", "model cells with a point in the ball, not heart, not kept; cleaned (remesh/carve.h)"},
+                {"rounds", p.carve.rounds}, {"added", p.carve.added}, {"removed", p.carve.removed},
+                {"detached", p.carve.detached}, {"enclosed", p.carve.enclosed}, {"min_wedge_deg", p.carve.min_wedge}};
   j["halo_tag"] = p.halo_tag;
   j["heart_tags"] = table.of(heart_tissues());
-  j["layer"] = quality_summary_json(p.layer_quality);
   j["model"] = model_path;
-  j["files"] = {{"outer", "outer.vtu"}, {"heart", "heart.vtu"},
+  j["files"] = {{"outer", "outer.vtu"}, {"heart", "heart.vtu"}, {"boundary", "boundary.vtp"},
                 {"outer_point_map", "outer.nod"}, {"outer_cell_map", "outer.eidx"},
                 {"heart_point_map", "heart.nod"}, {"heart_cell_map", "heart.eidx"},
-                {"index_map_format", "int32 little-endian, one per point/cell, model id or -1 (meshtool .nod/.eidx)"}};
+                {"index_map_format", "int32 little-endian, one per point/cell, model id (meshtool .nod/.eidx)"}};
   j["counts"] = {{"outer_points", p.outer.V.rows()}, {"outer_tets", p.outer.T.rows()},
-                 {"heart_points", p.heart.V.rows()}, {"heart_tets", p.heart.T.rows()}, {"layer_tets", p.layer_tets}};
+                 {"heart_points", p.heart.V.rows()}, {"heart_tets", p.heart.T.rows()}, {"halo_cells", p.halo_cells}};
   write_atomically(join(dir, "halo.json"), [&](std::ostream& os) { os << j.dump(2) << '\n'; });
   return j;
 }
@@ -62,8 +67,7 @@ HaloDir read_halo_dir(const std::string& path) {
   const nlohmann::json j = read_json(path);
   HaloDir d;
   d.json_path = path;
-  const HaloSphere s = read_halo(path);
-  d.sphere = s;
+  d.ball = read_halo(path);
   auto num = [&](const char* key) {
     if (!j.contains(key) || !j[key].is_number()) throw FormatError(path, std::string("missing or non-numeric \"") + key + "\"");
     return j[key].get<double>();
@@ -78,27 +82,24 @@ HaloDir read_halo_dir(const std::string& path) {
   };
   d.outer = read_mesh(file("outer"));
   d.heart = read_mesh(file("heart"));
-  if (!j.contains("sphere") || !j["sphere"].contains("point_map")) throw FormatError(path, "missing \"sphere\".\"point_map\"");
-  const std::string sp = (dir / j["sphere"]["point_map"].get<std::string>()).string();
-  d.sphere_points = read_index_map(sp);
-  std::vector<char> on(size_t(d.outer.V.rows()), 0);
-  for (long i = 0; i < d.sphere_points.size(); ++i) {
-    if (d.sphere_points(i) < 0 || d.sphere_points(i) >= d.outer.V.rows()) throw FormatError(sp, "point id out of range of the outer mesh");
-    on[size_t(d.sphere_points(i))] = 1;
+  const auto surface = read_halo_surface(path);
+  if (!surface) throw FormatError(path, "missing \"boundary\" (a halo.json of `ecgtwin halo` names its boundary surface)");
+  d.boundary = *surface;
+  const std::string bp = file("boundary");
+  const auto ids = d.boundary.point_data.find("outer_id");
+  if (ids == d.boundary.point_data.end() || ids->second.cols() != 1) throw FormatError(bp, "missing point_data \"outer_id\"");
+  d.boundary_points.resize(d.boundary.V.rows());
+  for (long v = 0; v < d.boundary.V.rows(); ++v) {
+    const double id = ids->second(v, 0);
+    if (!(id >= 0 && id < double(d.outer.V.rows())) || id != std::floor(id)) throw FormatError(bp, "outer_id out of range of the outer mesh");
+    d.boundary_points(v) = int(id);
+    if (std::memcmp(d.outer.V.row(long(id)).data(), d.boundary.V.row(v).data(), 3 * sizeof(double)) != 0)
+      throw FormatError(bp, "boundary point " + std::to_string(v) + " is not outer point " + std::to_string(long(id)) + " bit for bit");
   }
-  std::vector<int> all(size_t(d.outer.tag.size()));
-  for (long t = 0; t < d.outer.tag.size(); ++t) all[size_t(t)] = d.outer.tag(t);
-  std::sort(all.begin(), all.end());
-  all.erase(std::unique(all.begin(), all.end()), all.end());
-  const Boundary b = boundary_of(d.outer, all);
-  std::vector<long> rows;
-  for (long f = 0; f < b.F.rows(); ++f)
-    if (on[size_t(b.F(f, 0))] && on[size_t(b.F(f, 1))] && on[size_t(b.F(f, 2))]) rows.push_back(f);
-  d.sphere_triangles.resize(long(rows.size()), 3);
-  for (size_t i = 0; i < rows.size(); ++i) d.sphere_triangles.row(long(i)) = b.F.row(rows[i]);
-  if (d.sphere_triangles.rows() == 0 || 2 * d.sphere_triangles.rows() != 4 * d.sphere_points.size() - 8)
-    throw FormatError(path, "the outer mesh's sphere boundary does not match sphere.nod (" + std::to_string(d.sphere_triangles.rows()) + " triangles for " + std::to_string(d.sphere_points.size()) + " points)");
-  d.sphere_edge = j["sphere"].value("mean_edge", 0.0);
+  d.boundary_triangles.resize(d.boundary.F.rows(), 3);
+  for (long f = 0; f < d.boundary.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) d.boundary_triangles(f, k) = d.boundary_points(d.boundary.F(f, k));
+  d.boundary_edge = j["boundary"].value("mean_edge", 0.0);
   return d;
 }
 

@@ -2,7 +2,6 @@
 
 #include "geometry/clearance.h"
 #include "geometry/errors.h"
-#include "remesh/sphere.h"
 
 #include <chrono>
 
@@ -29,6 +28,25 @@ void merge_arrays(DataArrays& out, const DataArrays& a, long na, const DataArray
     }
 }
 
+// Appends points and tets (ids into the extended point array) with tag `tag` to `m`;
+// fibres/sheets (if m has them) and every cell/point data array are extended with zeros.
+void append_region(TetMesh& m, const Points& new_points, const Tets& new_tets, int tag) {
+  const long nv = m.V.rows(), nt = m.T.rows();
+  Points V(nv + new_points.rows(), 3);
+  V << m.V, new_points;
+  m.V = V;
+  Tets T(nt + new_tets.rows(), 4);
+  T << m.T, new_tets;
+  m.T = T;
+  Eigen::VectorXi tg(nt + new_tets.rows());
+  tg << m.tag, Eigen::VectorXi::Constant(new_tets.rows(), tag);
+  m.tag = tg;
+  for (Vectors* f : {&m.fibre, &m.sheet})
+    if (f->rows() == nt) f->conservativeResize(nt + new_tets.rows(), 3), f->bottomRows(new_tets.rows()).setZero();
+  for (auto& [name, a] : m.point_data) a.conservativeResize(V.rows(), a.cols()), a.bottomRows(new_points.rows()).setZero();
+  for (auto& [name, a] : m.cell_data) a.conservativeResize(T.rows(), a.cols()), a.bottomRows(new_tets.rows()).setZero();
+}
+
 Vectors merge_vectors(const Vectors& a, long na, const Vectors& b, long nb) {
   if (a.rows() == 0 && b.rows() == 0) return {};
   Vectors v = Vectors::Zero(na + nb, 3);
@@ -47,10 +65,13 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
                      std::to_string(halo.heart.V.rows()) + ", " + std::to_string(halo.heart.T.rows()) + ")");
   const Tris hF = heart_surface(heart, table);
   r.minimum_clearance = o.clearance >= 0 ? o.clearance : halo.clearance;
-  r.clearance = halo_clearance(heart.V, hF, halo.sphere);
+  {
+    const ObstacleTree tree(halo.boundary, TagTable{});
+    r.clearance = inside_clearance(tree, heart.V, hF);
+  }
   require_clearance(r.clearance, r.minimum_clearance, "remesh");
-  // Boundary points: the sphere's (outer ids), then the heart surface's (heart ids).
-  const long ns = halo.sphere_points.size();
+  // Boundary points: the halo boundary's (outer ids), then the heart surface's (heart ids).
+  const long ns = halo.boundary_points.size();
   std::vector<int> heart_local(size_t(heart.V.rows()), -1);
   std::vector<int> hpts;
   for (long f = 0; f < hF.rows(); ++f)
@@ -60,16 +81,15 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
   const long nh = long(hpts.size()), nb = ns + nh;
   Points P(nb, 3);
   std::vector<int> outer_local(size_t(halo.outer.V.rows()), -1);
-  for (long i = 0; i < ns; ++i) outer_local[size_t(halo.sphere_points(i))] = int(i), P.row(i) = halo.outer.V.row(halo.sphere_points(i));
+  for (long i = 0; i < ns; ++i) outer_local[size_t(halo.boundary_points(i))] = int(i), P.row(i) = halo.outer.V.row(halo.boundary_points(i));
   for (long i = 0; i < nh; ++i) heart_local[size_t(hpts[size_t(i)])] = int(ns + i), P.row(ns + i) = heart.V.row(hpts[size_t(i)]);
-  Tris SF(halo.sphere_triangles.rows(), 3), HF(hF.rows(), 3);
-  for (long f = 0; f < SF.rows(); ++f)
-    for (int k = 0; k < 3; ++k) SF(f, k) = outer_local[size_t(halo.sphere_triangles(f, k))];
+  Tris SF = halo.boundary.F, HF(hF.rows(), 3);
   for (long f = 0; f < HF.rows(); ++f)
     for (int k = 0; k < 3; ++k) HF(f, k) = heart_local[size_t(hF(f, k))];
   Tris boundary(SF.rows() + HF.rows(), 3);
   boundary << SF, HF;
-  // Gmsh, then CGAL; the best minimum dihedral angle wins.
+  // Gmsh; below the goal, CGAL on it; still below, the other Gmsh algorithm. The best
+  // minimum dihedral angle wins.
   auto alg_name = [](int a) { return std::string(a == 10 ? "hxt" : a == 1 ? "delaunay" : "algorithm " + std::to_string(a)); };
   auto t = std::chrono::steady_clock::now();
   RegionMesh g = fill_region(P, SF, {HF}, o.fill);
@@ -80,18 +100,20 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
   RegionMesh best = g;
   double best_min = r.gmsh.min_dihedral;
   r.method = r.candidates.back().name;
-  if (o.iterations > 0) {
+  if (o.iterations > 0 && best_min < o.min_dihedral_goal) {
     t = std::chrono::steady_clock::now();
     ImproveOptions io;
     io.iterations = o.iterations, io.seconds = o.cgal_seconds;
     io.h_heart = mean_edge_length(heart.V, hF);
-    io.h_sphere = halo.sphere_edge > 0 ? halo.sphere_edge : mean_edge_length(halo.outer.V, halo.sphere_triangles);
-    io.centre = halo.sphere.centre, io.radius = halo.sphere.radius;
-    Eigen::VectorXi to_halo(heart.V.rows());
-    for (long v = 0; v < heart.V.rows(); ++v) to_halo(v) = heart_local[size_t(v)];
+    io.h_outer = halo.boundary_edge > 0 ? halo.boundary_edge : mean_edge_length(halo.boundary.V, halo.boundary.F);
+    Eigen::VectorXi heart_to_halo(heart.V.rows()), outer_to_halo(halo.outer.V.rows());
+    for (long v = 0; v < heart.V.rows(); ++v) heart_to_halo(v) = heart_local[size_t(v)];
+    for (long v = 0; v < halo.outer.V.rows(); ++v) outer_to_halo(v) = outer_local[size_t(v)];
+    const std::vector<Shell> shells{make_shell(halo.outer.V, halo.outer.T, outer_to_halo, halo.boundary_triangles, std::max(1, o.outer_rings)),
+                                    make_shell(heart.V, heart.T, heart_to_halo, hF, o.heart_rings)};
     RemeshCandidate cand{r.method + " + cgal", 0, 0, 0, ""};
     try {
-      RegionMesh c = improve_halo(g, int(nb), boundary, heart.V, heart.T, hF, to_halo, io);
+      RegionMesh c = improve_halo(best, int(nb), boundary, HF, SF, shells, io);
       const QualitySummary q = summarize_quality(tet_quality(c.V, c.T));
       cand.tets = c.T.rows(), cand.min_dihedral = q.min_dihedral;
       if (q.min_dihedral >= best_min) best = std::move(c), best_min = q.min_dihedral, r.method = cand.name;
@@ -138,7 +160,7 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
   merge_arrays(m.point_data, halo.outer.point_data, no, heart.point_data, nho);
   merge_arrays(m.cell_data, halo.outer.cell_data, nto, heart.cell_data, nth);
   std::vector<int> id(size_t(best.V.rows()));
-  for (long i = 0; i < ns; ++i) id[size_t(i)] = halo.sphere_points(i);
+  for (long i = 0; i < ns; ++i) id[size_t(i)] = halo.boundary_points(i);
   for (long i = 0; i < nh; ++i) id[size_t(ns + i)] = int(no) + hpts[size_t(i)];
   for (long i = nb; i < best.V.rows(); ++i) id[size_t(i)] = int(no + nho + i - nb);
   Tets HT(best.T.rows(), 4);

@@ -1,6 +1,6 @@
 #pragma once
-/// `ecgtwin remesh`: the halo between the fixed sphere of the outer part and a moved heart
-/// is built afresh (Gmsh, every boundary triangle kept), improved by CGAL with frozen
+/// `ecgtwin remesh`: the halo between the fixed halo boundary of the outer part and a moved
+/// heart is built afresh (Gmsh, every boundary triangle kept), improved by CGAL with frozen
 /// boundaries, checked, and assembled with the outer part and the heart (docs/remesh.md).
 #include "geometry/mesh_quality.h"
 #include "geometry/tag_table.h"
@@ -15,6 +15,9 @@ struct RemeshOptions {
   FillOptions fill;            ///< initial tetrahedralisation (Gmsh)
   int iterations = 3;          ///< CGAL passes; 0: no CGAL pass
   double cgal_seconds = 120;   ///< bound of the CGAL run
+  /// Cells loaded around the halo in the CGAL pass (subdomain 0): the outer part's cells
+  /// within this many vertex rings of the halo boundary, and the heart's (<= 0: all of it).
+  int outer_rings = 2, heart_rings = 0;
   double clearance = -1;       ///< mm; < 0: the halo.json "clearance"
   /// If the best minimum dihedral angle so far is below this (deg), the other Gmsh
   /// algorithm (HXT for Delaunay and back) is tried too and kept if better. 0: never.

@@ -54,7 +54,7 @@ void verb_cohort(CLI::App& app) {
     if (wants_clearance) {
       ClearanceOptions co;
       co.minimum = a->clear.clearance;
-      if (!a->clear.halo.empty()) co.use_halo = true, co.halo = read_halo(a->clear.halo), flags += " --halo " + a->clear.halo;
+      if (!a->clear.halo.empty()) co.use_halo = true, co.halo = read_halo(a->clear.halo), co.halo_surface = read_halo_surface(a->clear.halo), flags += " --halo " + a->clear.halo;
       if (!a->clear.halo_centre.empty()) {
         co.use_halo = true, co.halo = {parse_point(a->clear.halo_centre, "--halo-centre"), a->clear.halo_radius};
         char r[64];

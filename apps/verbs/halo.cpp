@@ -1,10 +1,12 @@
 // ecgtwin halo: chooses the ball around the heart and splits a model into the outer part
-// (ending on a clean triangulated sphere), the heart and halo.json (docs/remesh.md).
+// (the cells outside the halo, unchanged), the heart, the halo boundary and halo.json
+// (docs/remesh.md).
 #include "common.h"
 #include "geometry/errors.h"
 #include "geometry/io/read_mesh.h"
 #include "remesh/halo.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -14,35 +16,36 @@ void verb_halo(CLI::App& app) {
   auto c = std::make_shared<Common>();
   auto input = std::make_shared<std::string>();
   auto o = std::make_shared<HaloOptions>();
-  auto* sub = app.add_subcommand("halo", "Split a model into the outer part (cells outside a ball around the heart, ending on a triangulated sphere), the heart and halo.json");
+  auto* sub = app.add_subcommand("halo", "Split a model into the outer part, the heart and the halo (the non-kept cells in a ball around the heart, with a clean boundary) and write halo.json");
   add_input(sub, *input, "MODEL", "Whole model (heart and torso)");
   add_tags(sub, *c);
-  auto* r = sub->add_option("--radius", o->radius, "Sphere radius, mm (default: the study bound below + clearance + margin)");
+  auto* r = sub->add_option("--radius", o->radius, "Ball radius, mm (default: the study bound below + clearance + margin)");
   sub->add_option("--margin", o->margin, "Margin added to the study bound, mm (default 5)")->excludes(r);
   sub->add_option("--max-translation", o->max_translation, "Largest translation of the study, mm (default 30)");
   sub->add_option("--max-rotation", o->max_rotation, "Largest rotation of the study, deg (default 10)");
   sub->add_option("--max-scale", o->max_scale, "Largest scaling factor of the study (default 1.1)");
-  sub->add_option("--clearance", o->clearance, "Minimum heart-to-sphere distance kept by remesh, mm (default: twice the heart surface's mean edge)");
-  sub->add_option("--gap", o->gap, "Cut torso cells within radius + GAP x sphere edge; the layer to the sphere is meshed (default 0.5)");
-  sub->add_option("--gmsh-seconds", o->fill.seconds, "Time bound of the layer's Gmsh run, s (default 60)");
+  sub->add_option("--clearance", o->clearance, "Minimum heart-to-halo-boundary distance kept by remesh, mm (default: twice the heart surface's mean edge)");
+  sub->add_option("--keep-tissues", o->keep_tissues, "Tissues (names or tags, comma-separated) that never become halo tissue; \"\" for none (default skin,fat)")->delimiter(',');
+  sub->add_option("--min-wedge", o->carve.min_wedge, "Smallest halo-side angle at a halo boundary edge, deg (default 60)");
   add_output(sub, *c, "Output folder (outer.vtu, heart.vtu, index maps, halo.json)");
   add_json(sub, *c);
   add_quiet(sub, *c);
   add_threads(sub, *c);
   sub->callback([c, input, o] {
     const auto threads = apply_threads(*c);
+    o->keep_tissues.erase(std::remove(o->keep_tissues.begin(), o->keep_tissues.end(), std::string()), o->keep_tissues.end());
     const TagTable table = c->tags.empty() ? default_tag_table() : read_tag_table(c->tags);
     const TetMesh model = read_mesh(*input);
     const HaloParts p = carve_halo(model, table, *o);
     const auto j = write_halo(c->output, p, *input, table);
     if (c->json) std::cout << j.dump(2) << '\n';
     char line[300];
-    std::snprintf(line, sizeof line, "sphere radius %.3f mm (inscribed %.3f), clearance %.3f mm; outer %ld tets (layer %ld, min dihedral %.1f deg), heart %ld tets",
-                  p.vertex_radius, p.sphere.radius, p.clearance, long(p.outer.T.rows()), p.layer_tets, p.layer_quality.min_dihedral, long(p.heart.T.rows()));
+    std::snprintf(line, sizeof line, "ball radius %.3f mm, clearance %.3f mm (unmoved heart %.3f mm from the halo boundary); halo %ld cells, boundary %ld triangles (smallest wedge %.1f deg); outer %ld tets, heart %ld tets",
+                  p.ball.radius, p.clearance, p.reference.distance, p.halo_cells, long(p.boundary.F.rows()), p.carve.min_wedge, long(p.outer.T.rows()), long(p.heart.T.rows()));
     log(*c, "halo", line);
     log(*c, "halo", "radius: " + p.why);
     for (const auto& cut : p.cut) {
-      std::snprintf(line, sizeof line, "the ball cuts %s (tag %d): %.1f mm^3 in %ld cells become halo", cut.tissue.empty() ? "?" : cut.tissue.c_str(), cut.tag, cut.volume, cut.cells);
+      std::snprintf(line, sizeof line, "%s (tag %d) becomes halo tissue: %.1f mm^3 in %ld cells", cut.tissue.empty() ? "?" : cut.tissue.c_str(), cut.tag, cut.volume, cut.cells);
       log(*c, "halo", line);
     }
   });

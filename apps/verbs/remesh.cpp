@@ -1,4 +1,4 @@
-// ecgtwin remesh: builds the halo between the fixed sphere of a halo folder and a moved
+// ecgtwin remesh: builds the halo between the fixed halo boundary of a halo folder and a moved
 // heart, and writes the assembled model and a quality report (docs/remesh.md).
 #include "common.h"
 #include "geometry/atomic_file.h"
@@ -6,7 +6,9 @@
 #include "geometry/io/read_mesh.h"
 #include "remesh/remesh.h"
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 namespace ecgtwin::cli {
@@ -16,13 +18,14 @@ struct Args {
   std::string halo, heart, quality;
   RemeshOptions options;
   std::string algorithm = "delaunay";
+  std::vector<std::string> gmsh_set;
 };
 } // namespace
 
 void verb_remesh(CLI::App& app) {
   auto c = std::make_shared<Common>();
   auto a = std::make_shared<Args>();
-  auto* sub = app.add_subcommand("remesh", "Mesh the halo between the fixed sphere and a moved heart; write the assembled model and its quality");
+  auto* sub = app.add_subcommand("remesh", "Mesh the halo between the fixed halo boundary and a moved heart; write the assembled model and its quality");
   sub->add_option("--halo", a->halo, "halo.json written by `ecgtwin halo`")->required();
   sub->add_option("--heart", a->heart, "Moved heart (ecgtwin transform of the halo folder's heart.vtu)")->required();
   sub->add_option("--json", a->quality, "Write the quality report to this JSON file (without a file: print it on stdout)")->expected(0, 1);
@@ -30,9 +33,12 @@ void verb_remesh(CLI::App& app) {
   sub->add_option("--min-dihedral-goal", a->options.min_dihedral_goal, "Below this minimum dihedral angle (deg) the other Gmsh algorithm is tried too; 0: never (default 12)");
   sub->add_option("--min-dihedral", a->options.min_dihedral, "Refuse (exit 1, nothing written) when the best halo mesh's minimum dihedral angle is below this (deg); 0: accept any valid mesh (default 12)");
   sub->add_option("--algorithm", a->algorithm, "Gmsh 3D algorithm: delaunay (default) or hxt")->check(CLI::IsMember({"delaunay", "hxt"}));
-  sub->add_option("--clearance", a->options.clearance, "Minimum heart-to-sphere distance, mm (default: halo.json's)");
+  sub->add_option("--clearance", a->options.clearance, "Minimum heart-to-halo-boundary distance, mm (default: halo.json's)");
+  sub->add_option("--outer-rings", a->options.outer_rings, "CGAL pass: outer cells within this many vertex rings of the halo boundary are loaded around the halo (default 2, at least 1)");
+  sub->add_option("--heart-rings", a->options.heart_rings, "CGAL pass: heart cells within this many vertex rings of the heart surface are loaded; 0: the whole heart (default 0)");
   sub->add_option("--gmsh-seconds", a->options.fill.seconds, "Time bound of the Gmsh run, s (default 60)");
   sub->add_option("--cgal-seconds", a->options.cgal_seconds, "Time bound of the CGAL run, s (default 120)");
+  sub->add_option("--gmsh-set", a->gmsh_set, "Set a Gmsh option before meshing, NAME=VALUE (repeatable), e.g. Mesh.OptimizeNetgen=1");
   add_tags(sub, *c);
   add_output(sub, *c, "Output assembled model (.vtu, .elem/.pts (+.lon), .vtk, .msh, .mesh)");
   add_quiet(sub, *c);
@@ -42,6 +48,14 @@ void verb_remesh(CLI::App& app) {
     const auto threads = apply_threads(*c);
     a->options.fill.algorithm = a->algorithm == "hxt" ? 10 : 1;
     if (a->options.iterations < 0) throw UsageError("--iterations must be >= 0");
+    for (const auto& kv : a->gmsh_set) {
+      const size_t eq = kv.find('=');
+      char* end = nullptr;
+      const double v = eq == std::string::npos ? 0 : std::strtod(kv.c_str() + eq + 1, &end);
+      if (eq == std::string::npos || eq == 0 || end == kv.c_str() + eq + 1 || *end != '\0' || !std::isfinite(v))
+        throw UsageError("--gmsh-set: expected NAME=NUMBER, got '" + kv + "'");
+      a->options.fill.set.emplace_back(kv.substr(0, eq), v);
+    }
     const TagTable table = c->tags.empty() ? default_tag_table() : read_tag_table(c->tags);
     const HaloDir halo = read_halo_dir(a->halo);
     const TetMesh heart = read_mesh(a->heart);

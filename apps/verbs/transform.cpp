@@ -62,7 +62,7 @@ void verb_transform(CLI::App& app) {
     const TagTable table = c->tags.empty() ? default_tag_table() : read_tag_table(c->tags);
     ClearanceOptions co;
     co.minimum = a->clear.clearance;
-    if (!a->clear.halo.empty()) co.use_halo = true, co.halo = read_halo(a->clear.halo);
+    if (!a->clear.halo.empty()) co.use_halo = true, co.halo = read_halo(a->clear.halo), co.halo_surface = read_halo_surface(a->clear.halo);
     if (!a->clear.halo_centre.empty()) co.use_halo = true, co.halo = {parse_point(a->clear.halo_centre, "--halo-centre"), a->clear.halo_radius};
     Transform t = apply->count() ? read_transform(a->apply) : compose(steps, read_axes(a->axes));
     if (a->inverse) t = inverse(t);

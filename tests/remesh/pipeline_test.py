@@ -1,9 +1,9 @@
-"""The halo + remesh chain through the CLI on a synthetic heart-in-torso model (synthetic.py;
-the committed sample meshes/tiny.vtu has no room for a halo: its heart comes within ~25 mm
-of the skin, which the last check asserts is refused cleanly):
+"""The halo + remesh chain through the CLI on a synthetic heart-in-torso model (synthetic.py):
 halo, axes, transform, remesh to VTU and openCARP; exact conformity checked on the meshio
 reading; byte-identical output at 1 and 2 threads; refusal on clearance (exit 1 naming the
-distance); malformed inputs (exit 2/3, one line on stderr, no output)."""
+distance) by transform and by remesh, before any meshing, for a heart pushed through the
+halo boundary; malformed inputs (exit 2/3, one line on stderr, no output)."""
+import re
 import json, os, sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from remesh_check import run, check_variant, SRC
@@ -16,7 +16,9 @@ HALO = ["--max-translation", "8", "--max-rotation", "10", "--max-scale", "1.05",
 run("halo", model, *HALO, "-o", "h", "-q")
 j = json.load(open("h/halo.json"))
 assert j["units"]["length"] == "mm" and len(j["centre"]) == 3 and j["radius"] > 0 and j["clearance"] == 5
-for f in ("outer.vtu", "heart.vtu", "outer.nod", "outer.eidx", "heart.nod", "heart.eidx", "sphere.nod"):
+assert j["boundary"]["file"] == "boundary.vtp" and j["boundary"]["triangles"] > 0 and j["halo_tissues"], j
+assert j["reference_clearance"]["distance"] >= 5
+for f in ("outer.vtu", "heart.vtu", "outer.nod", "outer.eidx", "heart.nod", "heart.eidx", "boundary.vtp"):
     assert os.path.exists(os.path.join("h", f)), f
 run("axes", "h/heart.vtu", "-o", "axes.json", "-q")
 run("transform", "h/heart.vtu", "--axes", "axes.json", "--translate", "rl=5", "--rotate", "ab=8", "--scale", "1.04",
@@ -35,11 +37,21 @@ for ext in ("elem", "pts", "lon"):
     assert os.path.exists("v." + ext), ext
 info = json.loads(run("info", "v.elem", "--json").stdout)
 assert "tets" in json.dumps(info)
-# refusal: a heart pushed to the sphere (transform without --halo does not check)
-run("transform", "h/heart.vtu", "--axes", "axes.json", "--translate", "rl=60", "-o", "far.vtu", "-q")
-p = run("remesh", "--halo", "h/halo.json", "--heart", "far.vtu", "-o", "far_v.vtu", expect=1)
-assert "clearance" in p.stderr and "mm" in p.stderr and p.stderr.count("\n") == 1, p.stderr
-assert not os.path.exists("far_v.vtu")
+# refusal: a heart pushed through the halo boundary (transform without --halo does not check)
+for f in ("far.vtu", "far_v.vtu", "far_q.json", "b.vtu", "floor.vtu"):
+    if os.path.exists(f):
+        os.remove(f)
+for shift, what in (("rl=60", "crossed"), ("rl=400", "outside")):
+    p = run("transform", "h/heart.vtu", "--axes", "axes.json", "--translate", shift, "--halo", "h/halo.json", "-o", "far.vtu", expect=1)
+    assert "transform: clearance" in p.stderr and p.stderr.count("\n") == 1, p.stderr
+    assert not os.path.exists("far.vtu")
+    run("transform", "h/heart.vtu", "--axes", "axes.json", "--translate", shift, "-o", "far.vtu", "-q")
+    p = run("remesh", "--halo", "h/halo.json", "--heart", "far.vtu", "-o", "far_v.vtu", "--json", "far_q.json", expect=1)
+    m = re.search(r"remesh: clearance (-?[0-9.]+) mm to the halo boundary \(([a-z ]+)", p.stderr)
+    assert m and what in m.group(2) and p.stderr.count("\n") == 1, p.stderr
+    assert (float(m.group(1)) == 0) == (what == "crossed") and float(m.group(1)) <= 0, p.stderr
+    assert not os.path.exists("far_v.vtu") and not os.path.exists("far_q.json")
+    os.remove("far.vtu")
 # refusal: a quality floor no tetrahedral mesh can meet (every tet has a dihedral <= 70.53 deg)
 p = run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "floor.vtu", "--min-dihedral", "71", expect=1)
 assert "below --min-dihedral" in p.stderr and p.stderr.count("\n") == 1, p.stderr
@@ -56,10 +68,11 @@ run("remesh", "--heart", "hv.vtu", "-o", "b.vtu", expect=2)
 json.dump({"units": {"length": "mm"}, "centre": [0, 0, 0], "radius": 50}, open("short.json", "w"))
 p = run("remesh", "--halo", "short.json", "--heart", "hv.vtu", "-o", "b.vtu", expect=3)
 assert p.stderr.count("\n") == 1 and "clearance" in p.stderr, p.stderr
-p = run("halo", model, "--radius", "1000", "-o", "h2", expect=1)
-assert "outer boundary" in p.stderr and p.stderr.count("\n") == 1, p.stderr
-if os.path.exists(tiny):  # the study's default ball on the sample: made, or refused naming the fit
+p = run("halo", model, "--keep-tissues", "torso", "-o", "h2", expect=1)  # the heart touches a kept tissue
+assert "heart" in p.stderr and p.stderr.count("\n") == 1, p.stderr
+assert not os.path.exists("h2/halo.json")
+if os.path.exists(tiny):  # the study's default ball on the sample: made, or refused in one line
     p = run("halo", tiny, "-o", "h3", expect=None)
-    assert p.returncode == 0 or (p.returncode == 1 and "largest radius that fits" in p.stderr), p.stderr
+    assert p.returncode == 0 or (p.returncode == 1 and p.stderr.count("\n") == 1), p.stderr
 assert not os.path.exists("b.vtu")
 print("ok")

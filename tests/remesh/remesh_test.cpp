@@ -1,5 +1,5 @@
-// Remesh library tests: the bounded runner, spheres, the Gmsh fill and the whole
-// halo + remesh chain on a synthetic heart-in-box model (exact conformity by ids).
+// Remesh library tests: the bounded runner, the carve cleaning, the Gmsh fill and the
+// whole halo + remesh chain on a synthetic heart-in-box model (exact conformity by ids).
 #include "geometry/boundary.h"
 #include "geometry/errors.h"
 #include "geometry/mesh_quality.h"
@@ -7,13 +7,14 @@
 #include "remesh/bounded.h"
 #include "remesh/halo.h"
 #include "remesh/remesh.h"
-#include "remesh/sphere.h"
+#include "remesh/carve.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <thread>
@@ -43,20 +44,56 @@ TEST(Bounded, CrashAndExceptionBecomeAlgorithmError) {
   }
 }
 
-TEST(Sphere, IcosphereIsClosedOutwardAndOnTheSphere) {
-  const Eigen::Vector3d c(1, 2, 3);
-  for (int level : {0, 2}) {
-    const SurfaceMesh s = icosphere(c, 50, level);
-    EXPECT_EQ(s.F.rows(), 20 << (2 * level));
-    EXPECT_EQ(s.V.rows(), 10 * (1 << (2 * level)) + 2);
-    const SurfaceCheck k = check_surface(s.V, s.F);
-    EXPECT_TRUE(k.closed() && k.oriented());
-    EXPECT_GT(k.enclosed_volume, 0);
-    for (long v = 0; v < s.V.rows(); ++v) EXPECT_NEAR((s.V.row(v).transpose() - c).norm(), 50, 1e-9);
-    const double r = inscribed_radius(s.V, s.F, c);
-    EXPECT_LT(r, 50);
-    EXPECT_GT(r, 50 * (level == 0 ? 0.79 : 0.98));
+TEST(Carve, ManifoldDefectsFindsABowTieAndAnOpenEdge) {
+  // Two tetrahedra's surfaces meeting at one point (a bow tie): point 0 is not one fan.
+  std::vector<std::array<int, 3>> f{{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {1, 3, 2}, {0, 4, 5}, {0, 5, 6}, {0, 6, 4}, {4, 6, 5}};
+  ManifoldDefects d = manifold_defects(f, 7);
+  EXPECT_TRUE(d.edges.empty());
+  ASSERT_EQ(d.points.size(), 1u);
+  EXPECT_EQ(d.points[0], 0);
+  f.resize(4);
+  EXPECT_TRUE(manifold_defects(f, 7).empty());
+  f.pop_back(); // open: edges (1,3), (2,3), (1,2) have one face
+  EXPECT_EQ(manifold_defects(f, 7).edges.size(), 3u);
+}
+
+TEST(Carve, CleaningRemovesThinWedgesAndKeepsKeptCells) {
+  // A block; the region: a ball of cells plus one single-tet spike; kept cells (tag 11)
+  // on one side must never join.
+  BlockOptions bo;
+  bo.nx = bo.ny = bo.nz = 12;
+  bo.origin = {-60, -60, -60};
+  bo.size = {120, 120, 120};
+  bo.tag = 12;
+  TetMesh m = make_block(bo);
+  const long nt = m.T.rows();
+  std::vector<char> region(size_t(nt), 0), fixed(size_t(nt), 0), addable(size_t(nt), 1);
+  for (long t = 0; t < nt; ++t) {
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 4; ++k) g += m.V.row(m.T(t, k)).transpose() / 4;
+    fixed[size_t(t)] = g.norm() < 15;
+    region[size_t(t)] = g.norm() < 40;
+    if (g.x() > 30) m.tag(t) = 11, addable[size_t(t)] = 0, region[size_t(t)] = 0;
   }
+  CarveOptions o;
+  o.min_wedge = 60;
+  const CarveStats st = clean_region(m, region, fixed, addable, o);
+  EXPECT_GE(st.min_wedge, 60);
+  for (long t = 0; t < nt; ++t) {
+    if (fixed[size_t(t)]) { EXPECT_TRUE(region[size_t(t)]); }
+    if (!addable[size_t(t)]) { EXPECT_FALSE(region[size_t(t)]); }
+  }
+  // The region's boundary is a closed 2-manifold.
+  TetMesh marks = m;
+  for (long t = 0; t < nt; ++t) marks.tag(t) = region[size_t(t)];
+  const Boundary b = interface_between(marks, {1}, {0});
+  std::vector<std::array<int, 3>> f;
+  for (long i = 0; i < b.F.rows(); ++i) f.push_back({b.F(i, 0), b.F(i, 1), b.F(i, 2)});
+  EXPECT_TRUE(manifold_defects(f, m.V.rows()).empty());
+  EXPECT_EQ(long(f.size()), st.boundary_faces);
+  // A heart that cannot be kept off the boundary is refused.
+  std::vector<char> all(size_t(nt), 1), none(size_t(nt), 0);
+  EXPECT_THROW(clean_region(m, all, all, none, o), AlgorithmError);
 }
 
 TEST(Fill, CanonicalKeepsOrientation) {
@@ -107,37 +144,34 @@ bool same_bits(const Points& a, const Points& b) {
 }
 } // namespace
 
-TEST(Halo, SplitsTheModelAndEndsOnTheSphere) {
+TEST(Halo, SplitsTheModelIntoUnchangedCells) {
   const Chain& c = chain();
   const HaloParts& p = c.parts;
   EXPECT_EQ(p.heart.T.rows(), (c.model.tag.array() <= 2).count());
-  // Kept outer cells are the model's cells, bit for bit.
+  // Outer cells are the model's cells, bit for bit; outer + heart + halo = the model.
+  EXPECT_EQ(p.outer.T.rows() + p.heart.T.rows() + p.halo_cells, c.model.T.rows());
   for (long t = 0; t < p.outer.T.rows(); ++t) {
     const int parent = p.outer_cell_parent(t);
-    if (parent < 0) { EXPECT_EQ(p.outer.tag(t), 13); continue; }
+    ASSERT_GE(parent, 0);
     EXPECT_EQ(p.outer.tag(t), c.model.tag(parent));
-    for (int k = 0; k < 4; ++k) {
-      const int v = p.outer.T(t, k);
-      ASSERT_GE(p.outer_point_parent(v), 0);
-      EXPECT_EQ(p.outer_point_parent(v), c.model.T(parent, k));
-    }
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(p.outer_point_parent(p.outer.T(t, k)), c.model.T(parent, k));
   }
   for (long v = 0; v < p.outer.V.rows(); ++v)
-    if (p.outer_point_parent(v) >= 0) {
-      EXPECT_TRUE((p.outer.V.row(v).array() == c.model.V.row(p.outer_point_parent(v)).array()).all());
-    }
-  // The outer's inner boundary is exactly the sphere's triangles.
-  const Boundary b = boundary_of(c.dir.outer, {12, 13});
+    EXPECT_TRUE((p.outer.V.row(v).array() == c.model.V.row(p.outer_point_parent(v)).array()).all());
+  // The outer's boundary = the box + the halo boundary (closed, read back the same).
+  const Boundary b = boundary_of(c.dir.outer, {12});
   long inner = 0;
-  for (long f = 0; f < b.F.rows(); ++f) {
-    const bool on_box = (c.dir.outer.V.row(b.F(f, 0)).cwiseAbs().maxCoeff() > 119.999);
-    if (!on_box) ++inner;
-  }
-  EXPECT_EQ(inner, c.dir.sphere_triangles.rows());
-  EXPECT_GT(p.layer_quality.min_volume, 0);
-  EXPECT_FALSE(p.cut.empty());
+  for (long f = 0; f < b.F.rows(); ++f)
+    if (c.dir.outer.V.row(b.F(f, 0)).cwiseAbs().maxCoeff() < 119.999 || c.dir.outer.V.row(b.F(f, 1)).cwiseAbs().maxCoeff() < 119.999 ||
+        c.dir.outer.V.row(b.F(f, 2)).cwiseAbs().maxCoeff() < 119.999) ++inner;
+  EXPECT_EQ(inner, c.dir.boundary_triangles.rows());
+  EXPECT_TRUE(check_surface(c.dir.boundary.V, c.dir.boundary.F).closed());
+  EXPECT_GE(p.carve.min_wedge, 60);
+  ASSERT_FALSE(p.cut.empty());
   EXPECT_EQ(p.cut[0].tag, 12);
-  EXPECT_NEAR(c.dir.sphere.radius, p.sphere.radius, 1e-12);
+  EXPECT_EQ(p.cut[0].cells, p.halo_cells);
+  EXPECT_EQ(c.dir.ball.radius, p.ball.radius);
+  EXPECT_GE(p.reference.distance, p.clearance);
 }
 
 TEST(Remesh, ConformsExactlyByIds) {
@@ -184,7 +218,7 @@ TEST(Remesh, ConformsExactlyByIds) {
       EXPECT_EQ(std::min(u[0], u[1]) < to, offset == 0);
     }
   };
-  check_interface(c.dir.sphere_triangles, 0);
+  check_interface(c.dir.boundary_triangles, 0);
   check_interface(heart_surface(heart, c.table), int(no));
   // Quality.
   const TetQuality q = tet_quality(m.V, m.T);
@@ -192,6 +226,7 @@ TEST(Remesh, ConformsExactlyByIds) {
   double halo_min = 180;
   for (long t = to + th; t < m.T.rows(); ++t) halo_min = std::min(halo_min, q.min_dihedral(t));
   EXPECT_GE(halo_min, 12.0) << r.method;
+  std::printf("synthetic: %s, %ld halo tets, min dihedral %.2f deg\n", r.method.c_str(), r.halo_tets, halo_min);
   EXPECT_EQ(halo_min, r.final.min_dihedral);
   EXPECT_NEAR(r.final.total_volume + q.volume.head(to + th).sum(), 240.0 * 240 * 240, 1e-6 * 240 * 240 * 240);
 }
@@ -200,8 +235,12 @@ TEST(Remesh, IsDeterministic) {
   const Chain& c = chain();
   const TetMesh heart = moved_heart(c.dir.heart, {-4, 1, 2}, -5);
   RemeshReport r1, r2;
-  const TetMesh a = remesh_variant(c.dir, heart, c.table, {}, r1);
-  const TetMesh b = remesh_variant(c.dir, heart, c.table, {}, r2);
+  // The Delaunay path (HXT, the fallback, is not proven byte-deterministic: docs/remesh.md).
+  RemeshOptions o;
+  o.min_dihedral_goal = 0, o.min_dihedral = 0;
+  const TetMesh a = remesh_variant(c.dir, heart, c.table, o, r1);
+  const TetMesh b = remesh_variant(c.dir, heart, c.table, o, r2);
+  EXPECT_EQ(r1.method, "gmsh delaunay");
   EXPECT_TRUE(same_bits(a.V, b.V));
   EXPECT_TRUE(a.T == b.T);
 }

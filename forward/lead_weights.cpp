@@ -100,9 +100,10 @@ LeadWeights compute_lead_weights(const TetMesh& model, const TagTable& tags, con
     if (is_heart[size_t(i)]) lw.heart_nodes.push_back(int(i));
   if (lw.heart_nodes.empty()) throw AlgorithmError("the model has no myocardium or endocardium tets");
 
-  const GroundedCholesky solver(K, int(lw.electrode_nodes[ref]));
+  const auto solver = make_grounded_solver(K, int(lw.electrode_nodes[ref]), o.solver);
+  lw.solver = solver->name();
   std::vector<int> nodes(lw.electrode_nodes.begin(), lw.electrode_nodes.end());
-  lw.W = lead_weights(lead_fields(solver, nodes), Ki, lw.heart_nodes);
+  lw.W = lead_weights(lead_fields(*solver, nodes), Ki, lw.heart_nodes);
   return lw;
 }
 
@@ -120,6 +121,7 @@ void write_lead_weights(const std::string& json_path, const LeadWeights& lw) {
     j["electrodes"].push_back({{"name", lw.electrodes[e]}, {"node", lw.electrode_nodes[e]}});
   j["heart_nodes"] = lw.heart_nodes;
   j["conductivities"] = conductivities_json(lw.conductivities);
+  if (!lw.solver.empty()) j["solver"] = lw.solver;
   write_atomically(json_path, [&](std::ostream& os) { os << j.dump() << '\n'; });
 }
 
@@ -140,6 +142,7 @@ LeadWeights read_lead_weights(const std::string& json_path) {
     lw.conductivities.intra_trans = h.at("intra_trans");
     lw.conductivities.extra_long = h.at("extra_long");
     lw.conductivities.extra_trans = h.at("extra_trans");
+    lw.solver = j.value("solver", std::string());
   } catch (const json::exception& e) {
     throw FormatError(json_path, std::string("malformed lead weights metadata: ") + e.what());
   }

@@ -1,9 +1,10 @@
 #pragma once
 /// Lead weights of a model: W (#electrodes by #heart nodes) with φ = W V_m (mV), built
-/// from one CHOLMOD factorisation shared by every electrode (leadfield.h), and their
+/// from one solver set-up shared by every electrode (linear_solver.h), and their
 /// files: `lf.json` (metadata: model hash, electrodes, heart node ids, conductivities,
-/// reference) beside `lf.npy` (W, float64, C order; np.load reads it).
+/// reference, solver) beside `lf.npy` (W, float64, C order; np.load reads it).
 #include "forward/conductivity.h"
+#include "forward/linear_solver.h"
 #include "forward/npy.h"
 
 #include <string>
@@ -25,6 +26,7 @@ std::vector<ElectrodeSite> read_electrode_sites(const std::string& path);
 struct LeadFieldOptions {
   std::string reference;     ///< electrode name whose node is grounded; "" = the first
   double max_offset_mm = 5;  ///< off the model: farther than this and than one local edge from every node
+  SolverOptions solver;      ///< CHOLMOD or AMG-CG (automatic: by model size, linear_solver.h)
 };
 
 struct LeadWeights {
@@ -35,10 +37,11 @@ struct LeadWeights {
   std::string mesh_hash;               ///< geometry/mesh_hash.h of the model
   std::string reference;               ///< grounded electrode (its row is 0)
   Conductivities conductivities;
+  std::string solver;                  ///< "cholmod" or "amg" (the one used; metadata only)
 };
 
 /// Assembles the bulk (σ_i + σ_e in the heart) and intracellular stiffness of `model`,
-/// factorises once, solves one lead field per electrode and forms W. Throws
+/// factorises (or sets up AMG) once, solves one lead field per electrode and forms W. Throws
 /// AlgorithmError naming an electrode that is off the model or a tissue without a
 /// conductivity; UsageError for an unknown reference name.
 LeadWeights compute_lead_weights(const TetMesh& model, const TagTable& tags, const Conductivities& c,

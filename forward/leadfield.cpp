@@ -4,19 +4,8 @@
 
 namespace ecgtwin {
 
-GroundedCholesky::GroundedCholesky(const SparseMatrix& K, int ground) : ground_(ground), n_(K.rows()) {
-  if (ground < 0 || ground >= K.rows())
-    throw UsageError("ground node " + std::to_string(ground) + " is out of range");
-  // Ground: drop the row and column of the ground node, keep a 1 on its diagonal.
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(static_cast<size_t>(K.nonZeros()));
-  for (Eigen::Index c = 0; c < K.outerSize(); ++c)
-    for (SparseMatrix::InnerIterator it(K, c); it; ++it)
-      if (it.row() != ground && it.col() != ground && it.row() >= it.col())
-        trip.emplace_back(int(it.row()), int(it.col()), it.value());
-  trip.emplace_back(ground, ground, 1.0);
-  SparseMatrix L(K.rows(), K.cols());
-  L.setFromTriplets(trip.begin(), trip.end());
+GroundedCholesky::GroundedCholesky(const SparseMatrix& K, int ground) : GroundedSolver(ground, K.rows()) {
+  const SparseMatrix L = grounded_matrix(K, ground, true);
   llt_ = std::make_unique<Eigen::CholmodSupernodalLLT<SparseMatrix>>();
   llt_->compute(L.selfadjointView<Eigen::Lower>());
   if (llt_->info() != Eigen::Success)
@@ -26,14 +15,14 @@ GroundedCholesky::GroundedCholesky(const SparseMatrix& K, int ground) : ground_(
 
 Eigen::MatrixXd GroundedCholesky::solve(const Eigen::MatrixXd& rhs) const {
   Eigen::MatrixXd b = rhs;
-  b.row(ground_).setZero();
+  b.row(ground()).setZero();
   Eigen::MatrixXd x = llt_->solve(b);
   if (llt_->info() != Eigen::Success) throw AlgorithmError("CHOLMOD solve failed");
-  x.row(ground_).setZero();
+  x.row(ground()).setZero();
   return x;
 }
 
-Eigen::MatrixXd lead_fields(const GroundedCholesky& solver, const std::vector<int>& electrodes) {
+Eigen::MatrixXd lead_fields(const GroundedSolver& solver, const std::vector<int>& electrodes) {
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(solver.size(), Eigen::Index(electrodes.size()));
   for (size_t e = 0; e < electrodes.size(); ++e) {
     const int node = electrodes[e];

@@ -4,7 +4,7 @@
 /// reference node, where Z = 0 (grounding removes the pure-Neumann null space
 /// explicitly). Then for any impressed current J_i: φ_e - φ_ref = ∫ ∇Z_e · J_i, and for
 /// the bidomain source J_i = -σ_i ∇V_m: φ_e = -Z_eᵀ K_i V_m = W V_m.
-#include "forward/stiffness.h"
+#include "forward/linear_solver.h"
 
 #include <Eigen/CholmodSupport>
 #include <memory>
@@ -12,28 +12,26 @@
 
 namespace ecgtwin {
 
-/// One sparse Cholesky factorisation (CHOLMOD supernodal) of K with node `ground` held
-/// at 0, shared by every right-hand side of the model.
-class GroundedCholesky {
+/// One sparse Cholesky factorisation (CHOLMOD supernodal, CHOLMOD's default ordering:
+/// it picks METIS nested dissection on 3-D meshes) of K with node `ground` held at 0,
+/// shared by every right-hand side of the model.
+class GroundedCholesky final : public GroundedSolver {
 public:
   /// Throws AlgorithmError if K is not positive definite once grounded (e.g. the mesh has
   /// a part not connected to the ground node, or a tissue with zero conductivity).
   GroundedCholesky(const SparseMatrix& K, int ground);
   /// Solves for #V by k right-hand sides (µA per node; the ground row is ignored).
   /// Returns potentials in mV, 0 at the ground node.
-  Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const;
-  int ground() const { return ground_; }
-  Eigen::Index size() const { return n_; }
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const override;
+  std::string name() const override { return "cholmod"; }
 
 private:
   std::unique_ptr<Eigen::CholmodSupernodalLLT<SparseMatrix>> llt_;
-  int ground_;
-  Eigen::Index n_;
 };
 
 /// #V by #E lead fields, column e for electrode node electrodes[e] (mV per µA). The
 /// ground node's column is 0. Throws UsageError on an out-of-range node.
-Eigen::MatrixXd lead_fields(const GroundedCholesky& solver, const std::vector<int>& electrodes);
+Eigen::MatrixXd lead_fields(const GroundedSolver& solver, const std::vector<int>& electrodes);
 
 /// Lead weights W (#E by #H) with φ = W V_m, V_m given on `heart_nodes` (mV in, mV out):
 /// W = -Zᵀ K_i restricted to the heart nodes' columns. K_i is the intracellular

@@ -11,6 +11,8 @@ void verb_leadfield(CLI::App& app) {
     std::string model, electrodes, table = "study-a", file, reference;
     std::vector<std::string> remove;
     std::string save_conductivity;
+    std::string solver = "auto";
+    double tol = 1e-12;
   };
   auto o = std::make_shared<Opts>();
   auto* sub = app.add_subcommand("leadfield", "Lead weights W (electrodes x heart nodes, phi = W Vm) of a model");
@@ -22,6 +24,13 @@ void verb_leadfield(CLI::App& app) {
   sub->add_option("--remove-tissue", o->remove, "Give this tissue the torso conductivity (repeatable)");
   sub->add_option("--reference", o->reference, "Electrode grounded as reference (default: the first)");
   sub->add_option("--save-conductivity", o->save_conductivity, "Also write the conductivities used (JSON)");
+  sub->add_option("--solver", o->solver,
+                  "Linear solver: cholmod (direct), amg (hypre BoomerAMG + CG), auto (amg from 300000 nodes)")
+      ->check(CLI::IsMember({"auto", "cholmod", "amg"}))
+      ->capture_default_str();
+  sub->add_option("--solver-tol", o->tol, "amg: relative residual per lead field")
+      ->check(CLI::Range(1e-16, 1e-6))
+      ->capture_default_str();
   add_tags(sub, *c);
   add_output(sub, *c, "Lead weights metadata lf.json (W goes beside it as lf.npy)");
   add_threads(sub, *c);
@@ -36,8 +45,11 @@ void verb_leadfield(CLI::App& app) {
     const auto sites = read_electrode_sites(o->electrodes);
     LeadFieldOptions lo;
     lo.reference = o->reference;
+    lo.solver.kind = parse_solver_kind(o->solver);
+    lo.solver.rel_tol = o->tol;
     log(*c, "leadfield", std::to_string(model.V.rows()) + " nodes, " + std::to_string(sites.size()) + " electrodes");
     const LeadWeights lw = compute_lead_weights(model, tags, cond, sites, lo);
+    log(*c, "leadfield", "solver " + lw.solver);
     write_lead_weights(c->output, lw);
     if (!o->save_conductivity.empty()) write_conductivities(o->save_conductivity, cond);
     log(*c, "leadfield", "wrote " + c->output + " (" + std::to_string(lw.W.rows()) + " x " +

@@ -1,0 +1,84 @@
+#pragma once
+/// Solvers of the grounded stiffness system behind one interface: a sparse direct
+/// Cholesky (CHOLMOD, leadfield.h) for small and medium models, and conjugate gradients
+/// preconditioned by algebraic multigrid (hypre BoomerAMG) for large ones, where the
+/// Cholesky factor of a 3-D mesh grows as N^(4/3) in memory and N² in work.
+/// Both hold node `ground` at 0 and take the same right-hand sides (µA per node, the
+/// ground row ignored); potentials come back in mV. See docs/forward_leadfield.md.
+#include "forward/stiffness.h"
+
+#include <memory>
+#include <string>
+
+namespace ecgtwin {
+
+enum class SolverKind { automatic, cholmod, amg };
+
+struct SolverOptions {
+  SolverKind kind = SolverKind::automatic;
+  /// automatic: AMG from this many nodes on, CHOLMOD below (the measured crossover, in
+  /// CPU time, of set-up + 9 solves on block models: docs/forward_leadfield.md).
+  Eigen::Index amg_from_nodes = 300000;
+  /// AMG: each right-hand side stops at ‖r‖₂ ≤ rel_tol ‖b‖₂. 1e-12 keeps reciprocity
+  /// (lead field vs direct solve) within 1e-8 relative.
+  double rel_tol = 1e-12;
+  int max_iterations = 300; ///< AMG: CG iterations per right-hand side before AlgorithmError
+  /// AMG: levels of aggressive coarsening. 1 halves set-up time and memory; CG needs
+  /// about twice the iterations but each is half as costly (docs/forward_leadfield.md).
+  int aggressive_levels = 1;
+};
+
+/// "auto", "cholmod" or "amg"; throws UsageError otherwise.
+SolverKind parse_solver_kind(const std::string& name);
+std::string solver_kind_name(SolverKind kind);
+
+/// A solver of K x = b with x[ground] = 0, set up once for many right-hand sides.
+class GroundedSolver {
+public:
+  virtual ~GroundedSolver() = default;
+  /// #V by k right-hand sides (µA per node; the ground row is ignored) to #V by k
+  /// potentials (mV, 0 at the ground node). Deterministic: columns are solved one by one
+  /// in order, the same on any thread count.
+  virtual Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const = 0;
+  virtual std::string name() const = 0; ///< "cholmod" or "amg"
+  int ground() const { return ground_; }
+  Eigen::Index size() const { return n_; }
+
+protected:
+  GroundedSolver(int ground, Eigen::Index n) : ground_(ground), n_(n) {}
+
+private:
+  int ground_;
+  Eigen::Index n_;
+};
+
+/// K with the ground node's row and column dropped and a 1 on its diagonal; full
+/// (both triangles) or lower triangle only. Throws UsageError if ground is out of range.
+SparseMatrix grounded_matrix(const SparseMatrix& K, int ground, bool lower_only);
+
+/// CG with one BoomerAMG V-cycle as preconditioner (HMIS coarsening, strength threshold
+/// 0.25, extended+i interpolation truncated to 4, symmetric Gauss-Seidel), one process.
+/// It starts MPI itself (MPI_Init if not yet initialised, MPI_Finalize at exit), so no
+/// mpirun is needed.
+class GroundedAmg final : public GroundedSolver {
+public:
+  /// Throws AlgorithmError if a node is not connected to the ground node through
+  /// non-zero conductances (K would be singular once grounded).
+  GroundedAmg(const SparseMatrix& K, int ground, const SolverOptions& options = {});
+  ~GroundedAmg() override;
+  /// Throws AlgorithmError naming the column if CG does not reach rel_tol.
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const override;
+  std::string name() const override { return "amg"; }
+  int last_iterations() const { return last_iterations_; } ///< most CG iterations of the last solve()
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  mutable int last_iterations_ = 0;
+};
+
+/// CHOLMOD or AMG by options.kind (automatic: by #V against amg_from_nodes).
+std::unique_ptr<GroundedSolver> make_grounded_solver(const SparseMatrix& K, int ground,
+                                                     const SolverOptions& options = {});
+
+} // namespace ecgtwin

@@ -1,0 +1,172 @@
+// The AMG-preconditioned CG solver (linear_solver.h, hypre BoomerAMG) through the same
+// verifications as CHOLMOD: the analytic potential of a current dipole in a homogeneous
+// insulated sphere (sphere_dipole.h: < 2% at n = 32, second order), reciprocity (lead
+// fields vs direct forward solves to 1e-8 relative), agreement with CHOLMOD, bitwise
+// repeatability, and its refusals.
+#include "forward/conductivity.h"
+#include "forward/lead_weights.h"
+#include "forward/leadfield.h"
+#include "forward/linear_solver.h"
+#include "geometry/errors.h"
+#include "geometry/make_block.h"
+#include "sphere_dipole.h"
+
+#include <gtest/gtest.h>
+#include <set>
+#include <tbb/global_control.h>
+
+using namespace ecgtwin;
+
+namespace {
+
+constexpr double R = 50.0, sigma = 0.2;
+const Eigen::Vector3d r0(8.0, -5.0, 6.0), p(0.3, -0.5, 0.8);
+
+std::vector<int> surface_nodes(const TetMesh& m) {
+  std::vector<int> s;
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    if (std::abs(m.V.row(i).norm() - R) < 1e-9 * R) s.push_back(int(i));
+  return s;
+}
+
+Tensors iso(const TetMesh& m, double s) {
+  Tensors S = Tensors::Zero(m.T.rows(), 9);
+  S.col(0).setConstant(s); S.col(4).setConstant(s); S.col(8).setConstant(s);
+  return S;
+}
+
+SolverOptions amg() {
+  SolverOptions o;
+  o.kind = SolverKind::amg;
+  return o;
+}
+
+// Relative L2 error of the surface potential against the analytic series (mean-free).
+double sphere_error(int n, SolverKind kind) {
+  const TetMesh m = make_ball(n, R);
+  const SparseMatrix K = assemble_stiffness(m.V, m.T, iso(m, sigma));
+  const auto surf = surface_nodes(m);
+  SolverOptions o;
+  o.kind = kind;
+  const auto solver = make_grounded_solver(K, surf[0], o);
+  EXPECT_EQ(solver->name(), solver_kind_name(kind));
+  Eigen::Vector3d where;
+  const Eigen::VectorXd phi = solver->solve(ball_dipole_rhs(m, r0, 8.0, p, where));
+  Eigen::VectorXd a(surf.size()), h(surf.size());
+  for (size_t i = 0; i < surf.size(); ++i) {
+    a[i] = sphere_dipole_potential(m.V.row(surf[i]).transpose(), where, p, R, sigma);
+    h[i] = phi[surf[i]];
+  }
+  a.array() -= a.mean();
+  h.array() -= h.mean();
+  return (h - a).norm() / a.norm();
+}
+
+} // namespace
+
+TEST(AmgSolver, SphereDipoleConvergesBelowTwoPercentLikeCholmod) {
+  const double e1 = sphere_error(16, SolverKind::amg), e2 = sphere_error(32, SolverKind::amg);
+  const double c2 = sphere_error(32, SolverKind::cholmod);
+  const double order = std::log(e1 / e2) / std::log(2.0);
+  std::cout << "sphere dipole (amg): rel. L2 error " << e1 << " (n=16), " << e2 << " (n=32), order " << order
+            << "; cholmod at n=32: " << c2 << "\n";
+  EXPECT_LT(e2, 0.02);
+  EXPECT_LT(e2, e1);
+  EXPECT_GT(order, 1.5);
+  EXPECT_NEAR(e2, c2, 1e-6 * c2); // the discretisation error, not the solver's
+}
+
+TEST(AmgSolver, ReciprocityAndAgreementWithCholmod) {
+  const TetMesh m = make_ball(12, R);
+  const SparseMatrix K = assemble_stiffness(m.V, m.T, iso(m, sigma));
+  const auto surf = surface_nodes(m);
+  const GroundedAmg solver(K, surf[0], amg());
+  const GroundedCholesky direct_solver(K, surf[0]);
+  const std::vector<int> electrodes = {surf[5], surf[surf.size() / 3], surf[surf.size() / 2], surf.back()};
+  const Eigen::MatrixXd Z = lead_fields(solver, electrodes);
+  EXPECT_GT(solver.last_iterations(), 0);
+  const Eigen::MatrixXd Zc = lead_fields(direct_solver, electrodes);
+  EXPECT_LT((Z - Zc).cwiseAbs().maxCoeff(), 1e-9 * Zc.cwiseAbs().maxCoeff());
+  EXPECT_EQ(Z.row(surf[0]).cwiseAbs().maxCoeff(), 0.0); // grounded
+  const Eigen::Index t = find_tet(m.V, m.T, r0);
+  const Eigen::VectorXd b = dipole_rhs(m.V, m.T, t, p);
+  const Eigen::VectorXd phi = solver.solve(b);
+  for (size_t e = 0; e < electrodes.size(); ++e) {
+    const double direct = phi[electrodes[e]];
+    EXPECT_NEAR(Z.col(Eigen::Index(e)).dot(b), direct, 1e-8 * std::abs(direct)) << "electrode " << e;
+  }
+  // Bitwise repeatable: the same set-up again gives the same bits.
+  const GroundedAmg again(K, surf[0], amg());
+  EXPECT_TRUE((lead_fields(again, electrodes).array() == Z.array()).all());
+}
+
+TEST(AmgSolver, LeadWeightsByteIdenticalAtOneAndTwoThreads) {
+  // Anisotropic heart ball in a torso ball; W through compute_lead_weights with amg,
+  // against the bidomain forward solve and against CHOLMOD.
+  TetMesh m = make_ball(10, R);
+  m.fibre.resize(m.T.rows(), 3);
+  for (Eigen::Index t = 0; t < m.T.rows(); ++t) {
+    const Eigen::Vector3d c = (m.V.row(m.T(t, 0)) + m.V.row(m.T(t, 1)) + m.V.row(m.T(t, 2)) + m.V.row(m.T(t, 3))) / 4;
+    m.tag[t] = c.norm() < 20 ? 1 : 12;
+    m.fibre.row(t) = Eigen::RowVector3d(-c.y(), c.x(), 0.3 * c.z()).normalized();
+  }
+  std::vector<ElectrodeSite> sites;
+  const Eigen::Vector3d dirs[] = {{-1, 0, 0.3}, {1, 0, 0.3}, {0, 0.2, -1}, {0.3, 1, 0}};
+  for (int e = 0; e < 4; ++e) sites.push_back({"E" + std::to_string(e), dirs[e].normalized() * R, -1});
+  const TagTable tags = default_tag_table();
+  const Conductivities c = conductivity_table("study-a");
+  LeadFieldOptions o;
+  o.solver = amg();
+  LeadWeights w1, w2;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    w1 = compute_lead_weights(m, tags, c, sites, o);
+  }
+  {
+    tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+    w2 = compute_lead_weights(m, tags, c, sites, o);
+  }
+  EXPECT_EQ(w1.solver, "amg");
+  ASSERT_EQ(w1.W.rows(), 4);
+  EXPECT_TRUE((w1.W.array() == w2.W.array()).all());
+  o.solver.kind = SolverKind::cholmod;
+  const LeadWeights wc = compute_lead_weights(m, tags, c, sites, o);
+  EXPECT_EQ(wc.solver, "cholmod");
+  EXPECT_LT((w1.W - wc.W).cwiseAbs().maxCoeff(), 1e-8 * wc.W.cwiseAbs().maxCoeff());
+  EXPECT_GT(wc.W.cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(AmgSolver, AutomaticChoosesBySize) {
+  const TetMesh m = make_ball(4, R);
+  const SparseMatrix K = assemble_stiffness(m.V, m.T, iso(m, sigma));
+  SolverOptions o;
+  EXPECT_EQ(make_grounded_solver(K, 0, o)->name(), "cholmod");
+  o.amg_from_nodes = K.rows();
+  EXPECT_EQ(make_grounded_solver(K, 0, o)->name(), "amg");
+  EXPECT_EQ(parse_solver_kind("auto"), SolverKind::automatic);
+  EXPECT_THROW(parse_solver_kind("lu"), UsageError);
+}
+
+TEST(AmgSolver, RefusesDisconnectedModelAndBadGround) {
+  // Two blocks sharing no node: the second floats once the first is grounded.
+  TetMesh a = make_block({});
+  BlockOptions bo;
+  bo.origin = Eigen::Vector3d(20, 0, 0);
+  const TetMesh b = make_block(bo);
+  TetMesh m;
+  m.V.resize(a.V.rows() + b.V.rows(), 3);
+  m.V << a.V, b.V;
+  m.T.resize(a.T.rows() + b.T.rows(), 4);
+  m.T << a.T, (b.T.array() + int(a.V.rows())).matrix();
+  const SparseMatrix K = assemble_stiffness(m.V, m.T, iso(m, sigma));
+  EXPECT_THROW(GroundedAmg(K, 0, amg()), AlgorithmError);
+  EXPECT_THROW(GroundedAmg(K, int(K.rows()), amg()), UsageError);
+  // Too few iterations for the tolerance: a clear AlgorithmError, not a wrong answer.
+  SolverOptions few = amg();
+  few.max_iterations = 1;
+  const SparseMatrix Ka = assemble_stiffness(a.V, a.T, iso(a, sigma));
+  const GroundedAmg s(Ka, 0, few);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(Ka.rows());
+  rhs[Ka.rows() - 1] = 1;
+  EXPECT_THROW(s.solve(rhs), AlgorithmError);
+}

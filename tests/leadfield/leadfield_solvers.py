@@ -1,0 +1,47 @@
+"""`ecgtwin leadfield --solver` on the sample anatomy (meshes/tiny.vtu): the AMG path
+(hypre BoomerAMG + CG, started without mpirun) prints nothing on stderr, writes lead
+weights byte-identical at --threads 1 and 2, and agrees with CHOLMOD to 1e-8 relative
+(both solve the same grounded system; the tolerance is the issue's reciprocity bound).
+`auto` picks CHOLMOD on this small model; an unknown solver is a usage error (exit 2)."""
+import json, os, subprocess, sys
+import numpy as np
+
+exe = os.environ["ECGTWIN"]
+src = os.environ["ECGTWIN_SOURCE_DIR"]
+m = os.path.join(src, "meshes", "tiny.vtu")
+
+
+def run(*args, expect=0, quiet_stderr=True):
+    p = subprocess.run([exe, *args], capture_output=True, text=True)
+    if p.returncode != expect:
+        sys.exit(f"ecgtwin {' '.join(args)}: exit {p.returncode}, expected {expect}\n{p.stderr}")
+    if quiet_stderr and p.stderr:
+        sys.exit(f"ecgtwin {' '.join(args)}: unexpected stderr:\n{p.stderr}")
+    return p
+
+
+run("utc", m, "-o", "utc.vtp", "-q")
+run("electrodes", "utc.vtp", "-o", "el.json", "-q")
+run("leadfield", m, "--electrodes", "el.json", "--solver", "cholmod", "-o", "lf_c.json", "-q")
+run("leadfield", m, "--electrodes", "el.json", "--solver", "auto", "-o", "lf_auto.json", "-q")
+for th in ("1", "2"):
+    run("leadfield", m, "--electrodes", "el.json", "--solver", "amg", "--threads", th, "-o", f"lf_a{th}.json", "-q")
+assert open("lf_a1.npy", "rb").read() == open("lf_a2.npy", "rb").read(), "amg W differs at 1 and 2 threads"
+# The metadata too, byte for byte, once its own file name (the "weights" entry) is aligned.
+j1, j2 = open("lf_a1.json").read(), open("lf_a2.json").read()
+assert '"lf_a1.npy"' in j1 and j1.replace('"lf_a1.npy"', '"lf_a2.npy"') == j2, "amg lf.json differs at 1 and 2 threads"
+assert open("lf_auto.npy", "rb").read() == open("lf_c.npy", "rb").read(), "auto did not pick cholmod"
+meta_a, meta_c = json.load(open("lf_a1.json")), json.load(open("lf_c.json"))
+assert meta_a["solver"] == "amg" and meta_c["solver"] == "cholmod", (meta_a["solver"], meta_c["solver"])
+assert json.load(open("lf_auto.json"))["solver"] == "cholmod"
+Wa, Wc = np.load("lf_a1.npy"), np.load("lf_c.npy")
+assert Wa.shape == Wc.shape == (9, len(meta_c["heart_nodes"])), (Wa.shape, Wc.shape)
+scale = np.abs(Wc).max()
+assert scale > 0
+rel = np.abs(Wa - Wc).max() / scale
+print(f"amg vs cholmod lead weights: max rel. difference {rel:.2e}")
+assert rel < 1e-8, rel
+assert not np.array_equal(Wa, Wc)  # two different solvers really ran
+p = run("leadfield", m, "--electrodes", "el.json", "--solver", "lu", "-o", "bad.json", expect=2, quiet_stderr=False)
+assert "solver" in p.stderr, p.stderr
+assert not os.path.exists("bad.json")

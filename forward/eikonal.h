@@ -39,10 +39,15 @@ struct EikonalOptions {
   /// minimiser p* lies on vertices of one source s is corrected by T0_s(p*) − Σ wⱼ T0_s(xⱼ)
   /// (the linear interpolant of u = T − T0 instead of T; exact for a homogeneous point
   /// source, an O(h²/r) consistent correction elsewhere; the local metric still gives the
-  /// distance term). Empty `sources`: the plain scheme (linear interpolation of T).
+  /// distance term; see factor_metric_tolerance). Empty `sources`: the plain scheme.
   std::vector<FactorSource> sources;
   /// #V source index of each node's initial value (−1: none); empty = all −1.
   std::vector<int> initial_source;
+  /// A source's factor is used only in tets whose metric is within this relative
+  /// (Frobenius) distance of the source's, and where the characteristic x − p* is within
+  /// acos(factor_min_cos) of the ray from the source: near the source, in its medium.
+  double factor_metric_tolerance = 0.1;
+  double factor_min_cos = 0.9;
 
   /// A node is updated again only when its time drops by more than
   /// rel_tolerance·T + abs_tolerance (ms); smaller changes are discarded, which bounds

@@ -20,6 +20,7 @@ void verb_eikonal(CLI::App& app) {
   auto stimuli = std::make_shared<std::string>(), cv = std::make_shared<std::string>();
   auto dat = std::make_shared<std::string>();
   auto allow = std::make_shared<bool>(false);
+  auto scheme = std::make_shared<std::string>("factored");
   auto* sub = app.add_subcommand("eikonal", "Activation times (ms) on the heart's tets: anisotropic Eikonal "
                                             "equation, fast iterative method");
   add_input(sub, *mesh_path, "HEART", "Heart mesh (tags, fibres and sheets per tet)");
@@ -32,6 +33,9 @@ void verb_eikonal(CLI::App& app) {
   add_output(sub, *c, "Output mesh with point data 'activation' (ms, NaN where passive)");
   sub->add_option("--dat", *dat, "Also write activation as an openCARP .dat (-1 where none)");
   sub->add_flag("--allow-unreached", *allow, "Leave active regions no stimulus reaches as NaN instead of failing");
+  sub->add_option("--scheme", *scheme, "Local update: 'factored' (default; T = T0 + u near each stimulated node) "
+                                      "or 'plain' (linear interpolation of T, the scheme of fim-python)")
+      ->check(CLI::IsMember({"factored", "plain"}));
   add_threads(sub, *c);
   add_json(sub, *c);
   add_quiet(sub, *c);
@@ -45,6 +49,7 @@ void verb_eikonal(CLI::App& app) {
     o.allow_unreached = *allow;
     o.mesh_name = *mesh_path;
     o.stimuli_name = *stimuli;
+    o.factored = *scheme == "factored";
     const auto start = std::chrono::steady_clock::now();
     const Activation a = compute_activation(mesh, tags, table, sites, o);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -70,7 +75,8 @@ void verb_eikonal(CLI::App& app) {
                           {"last_node", a.last_node}, {"last_region", a.last_region},
                           {"last_position", {mesh.V(a.last_node, 0), mesh.V(a.last_node, 1), mesh.V(a.last_node, 2)}},
                           {"active_nodes", a.active_nodes}, {"passive_nodes", a.passive_nodes},
-                          {"unreached_nodes", a.unreached_nodes}, {"rounds", a.stats.rounds}, {"wall", secs}};
+                          {"unreached_nodes", a.unreached_nodes}, {"rounds", a.stats.rounds}, {"scheme", *scheme},
+                          {"wall", secs}};
       j["breakthroughs"] = nlohmann::json::array();
       for (const auto& b : sites_epi)
         j["breakthroughs"].push_back({{"node", b.node}, {"time_ms", b.time_ms}, {"xyz", {b.xyz.x(), b.xyz.y(), b.xyz.z()}}});

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """CLI tests of `ecgtwin eikonal`: a run on a small block (activation vs the exact
-isotropic solution |x - x0| / v, .dat beside the VTU, byte-identical at 1 and 2 threads),
+isotropic solution |x - x0| / v with the default factored scheme and with
+`--scheme plain`, .dat beside the VTU, byte-identical at 1 and 2 threads),
 and bad input with its exit code and one clear stderr line: stimulus node out of range,
 zero and negative velocity, missing fibres, an unreached region, usage errors."""
 import json
@@ -77,8 +78,15 @@ if os.path.exists("act.vtu"):
     t = np.asarray(m.point_data["activation"]).ravel()
     exact = np.linalg.norm(m.points, axis=1)
     rel = (t[1:] - exact[1:]) / exact[1:]
-    if not (rel.min() > -1e-9 and rel.max() < 0.1):
-        FAILS.append(f"ok: relative error {rel.min()}..{rel.max()} outside [0, 0.1)")
+    if not (rel.min() > -1e-9 and rel.max() < 0.01):  # factored: T0 = |x| is the exact solution
+        FAILS.append(f"ok: relative error {rel.min()}..{rel.max()} outside [0, 0.01)")
+    run("plain", ["eikonal", "block.vtu", "--stimuli", "stim.json", "--cv", "iso.json", "-o", "act_plain.vtu",
+                  "--scheme", "plain", "-q"], 0)
+    if os.path.exists("act_plain.vtu"):
+        tp = np.asarray(meshio.read("act_plain.vtu").point_data["activation"]).ravel()
+        relp = (tp[1:] - exact[1:]) / exact[1:]
+        if not (relp.min() > -1e-9 and relp.max() < 0.1 and relp.max() > 2 * rel.max()):
+            FAILS.append(f"plain: relative error {relp.min()}..{relp.max()} (factored max {rel.max()})")
     dat = np.loadtxt("act.dat")
     if dat.shape != t.shape or np.abs(dat - t).max() > 1e-6:
         FAILS.append("ok: .dat differs from the VTU point data")
@@ -91,7 +99,7 @@ if p.returncode == 0:
     j = json.loads(p.stdout)
     if j["last_node"] != (n + 1) ** 3 - 1 or abs(j["total_ms"] - size * 3 ** 0.5) > 0.1 * size * 3 ** 0.5:
         FAILS.append(f"json: last node {j['last_node']}, total {j['total_ms']} ms")
-    if j["last_region"] != "myocardium" or "units" not in j:
+    if j["last_region"] != "myocardium" or "units" not in j or j.get("scheme") != "factored":
         FAILS.append(f"json: {j}")
 
 # Bad input.
@@ -111,6 +119,7 @@ if os.path.exists("slab_act.vtu"):
     if not (np.isnan(t[x > 4.5]).all() and np.isfinite(t[x < 3.5]).all()):
         FAILS.append("allow_unreached: expected NaN beyond the passive slab, finite before it")
 run("missing_stimuli_flag", ["eikonal", "block.vtu", "-o", "x.vtu"], 2)
+run("bad_scheme", ["eikonal", "block.vtu", "--stimuli", "stim.json", "-o", "x.vtu", "--scheme", "fast"], 2)
 run("bad_flag", ["eikonal", "block.vtu", "--stimuli", "stim.json", "-o", "x.vtu", "--no-such"], 2)
 if os.path.exists("x.vtu"):
     FAILS.append("a failed run left x.vtu behind")

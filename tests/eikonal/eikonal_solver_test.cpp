@@ -69,10 +69,11 @@ TEST(Eikonal, ByteIdenticalAtAnyThreadCount) {
 
 TEST(Eikonal, FactoredSchemeOnVaryingFibresConvergesFasterToTheSameSolution) {
   // Fibres rotating by 69 degrees across the block: the factor (the source's metric) is
-  // only a helper there, the local solver uses each tet's own metric. Both schemes on
-  // n = 16 are compared with the factored solution on n = 32 at the coarse nodes (no exact
-  // solution here). Measured: factored max 2.2 %, mean 0.45 %; plain max 21 %, mean 3.3 %
-  // (the plain scheme converges to the same values, slowly: 14 % / 9 % max at n = 32 / 64).
+  // only a helper there, used where the tet's metric is within 10 % of the source's and the
+  // characteristic follows the source's ray; the local solver uses each tet's own metric.
+  // Both schemes on n = 16 are compared with the factored solution on n = 32 at the coarse
+  // nodes (no exact solution here). Measured: factored max 7.5 %, mean 1.0 %; plain max
+  // 17 %, mean 1.9 %.
   const double size = 16;
   Eigen::VectorXd t[2][2]; // [level][factored]
   for (int level = 0; level < 2; ++level) {
@@ -102,10 +103,10 @@ TEST(Eikonal, FactoredSchemeOnVaryingFibresConvergesFasterToTheSameSolution) {
   }
   ASSERT_GT(count, 4000);
   for (double& x : mean_rel) x /= double(count);
-  EXPECT_LT(max_rel[1], 0.04);
-  EXPECT_LT(mean_rel[1], 0.008);
-  EXPECT_GT(max_rel[0], 3 * max_rel[1]);
-  EXPECT_GT(mean_rel[0], 3 * mean_rel[1]);
+  EXPECT_LT(max_rel[1], 0.1);
+  EXPECT_LT(mean_rel[1], 0.015);
+  EXPECT_GT(max_rel[0], 1.5 * max_rel[1]);
+  EXPECT_GT(mean_rel[0], 1.5 * mean_rel[1]);
   // The total activation time agrees between the schemes within the discretisation error.
   EXPECT_NEAR(t[0][1].maxCoeff(), t[0][0].maxCoeff(), 0.015 * t[0][0].maxCoeff());
   EXPECT_NEAR(t[0][1].maxCoeff(), ref.maxCoeff(), 0.015 * ref.maxCoeff());

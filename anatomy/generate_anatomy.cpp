@@ -68,16 +68,16 @@ void bey_children(const std::array<Eigen::Vector3d, 4>& x, std::vector<std::arra
   out.push_back({m02, m12, m13, m23});
 }
 
-/// Fraction of tet t inside bone: midpoint rule on the 64 equal-volume grandchildren of
+/// Fraction of tet t inside `tissue`: midpoint rule on the 64 equal-volume grandchildren of
 /// two levels of Bey's refinement.
-double bone_fraction(const TorsoDims& d, const TetMesh& m, Eigen::Index t) {
+double tissue_fraction(const TorsoDims& d, const TetMesh& m, Eigen::Index t, int tissue) {
   std::vector<std::array<Eigen::Vector3d, 4>> l1, l2;
   std::array<Eigen::Vector3d, 4> x;
   for (int k = 0; k < 4; ++k) x[static_cast<size_t>(k)] = m.V.row(m.T(t, k)).transpose();
   bey_children(x, l1);
   for (const auto& c : l1) bey_children(c, l2);
   int in = 0;
-  for (const auto& c : l2) in += label_at(d, 0.25 * (c[0] + c[1] + c[2] + c[3])) == kBone;
+  for (const auto& c : l2) in += label_at(d, 0.25 * (c[0] + c[1] + c[2] + c[3])) == tissue;
   return in / 64.0;
 }
 
@@ -87,15 +87,16 @@ double tet_volume(const TetMesh& m, Eigen::Index t) {
                       .dot((m.V.row(m.T(t, 2)).transpose() - a).cross(m.V.row(m.T(t, 3)).transpose() - a))) / 6.0;
 }
 
-/// Bones thinner than the tets (tiny): volume-preserving rounding of the sampled bone
+/// Tissues thinner than the tets (tiny bone; fat below a skin layer on presets without a
+/// conforming fat): volume-preserving rounding of the sampled
 /// fraction. Tets of torso/lungs/liver are taken in decreasing bone fraction (ties by
 /// index) while the tagged volume stays within half a tet of sum(fraction * volume).
-void tag_bone_by_fraction(const TorsoDims& d, TetMesh& m) {
+void tag_by_fraction(const TorsoDims& d, TetMesh& m, int tissue) {
   std::vector<std::pair<double, Eigen::Index>> cand;
   double target = 0;
   for (Eigen::Index t = 0; t < m.T.rows(); ++t)
     if (m.tag(t) == kTorso || m.tag(t) == kLungs || m.tag(t) == 8) {
-      const double f = bone_fraction(d, m, t);
+      const double f = tissue_fraction(d, m, t, tissue);
       if (f <= 0) continue;
       cand.emplace_back(-f, t);
       target += f * tet_volume(m, t);
@@ -105,7 +106,7 @@ void tag_bone_by_fraction(const TorsoDims& d, TetMesh& m) {
   for (const auto& [f, t] : cand) {
     const double v = tet_volume(m, t);
     if (acc + 0.5 * v > target) break;
-    m.tag(t) = kBone;
+    m.tag(t) = tissue;
     acc += v;
   }
 }
@@ -136,6 +137,12 @@ AnatomyPreset preset_by_name(const std::string& name) {
   else if (name == "small") p = {"small", 2.2, 12, 40, 1.5, 5, true, true};
   else if (name == "paper") p = {"paper", 0.95, 2.7, 40, 0.5, 2.7, true, true};
   else throw UsageError("unknown preset '" + name + "' (use tiny, small or paper; micro for tests)");
+  // The skin as a prism layer, as thin as keeps every tet >= 10 deg (docs/anatomy.md):
+  // tiny 5 mm over <= 16 mm-bounded boundary triangles, the fat by volume fraction (a
+  // 12 mm fat subdomain would cost ~20k tets); small 3.5 mm; paper the anatomical 2 mm.
+  if (name == "tiny") { p.skin = 5; p.boundary_size = 16; p.conforming_fat = false; }
+  if (name == "small") p.skin = 3.5;
+  if (name == "paper") p.skin = 2;
   return p;
 }
 
@@ -204,13 +211,14 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
                (islands.kept_large ? ", " + std::to_string(islands.kept_large) + " large ones kept" : ""));
 
   // Thin parts (fat layer, ribs) by centroid if not meshed; then the skin prism layer.
-  if (!pr.conforming_fat)
+  if (!pr.conforming_fat && pr.skin <= 0)
     for (Eigen::Index t = 0; t < m.T.rows(); ++t)
       if (m.tag(t) == kTorso || m.tag(t) == kLungs || m.tag(t) == 8) {
         const int l = label_at(d, centroid(m, t));
         if (l == kFat || l == kSkin) m.tag(t) = kFat;
       }
-  if (!pr.conforming_bone) tag_bone_by_fraction(d, m);
+  if (!pr.conforming_bone) tag_by_fraction(d, m, kBone);
+  if (!pr.conforming_fat && pr.skin > 0) tag_by_fraction(d, m, kFat); // the skin is a layer below
   std::optional<SkinLayerReport> fat_layer, skin;
   std::optional<SliverReport> layer_sliver;
   std::vector<Eigen::Index> outer_nodes;

@@ -13,8 +13,8 @@ void verb_anatomy(CLI::App& app) {
   auto preset = std::make_shared<std::string>("tiny");
   auto scale = std::make_shared<double>(1.0);
   auto heart_surface = std::make_shared<std::string>();
-  auto skin = std::make_shared<double>(0.0);
-  auto boundary_size = std::make_shared<double>(0.0);
+  auto skin = std::make_shared<double>(-1.0);         // < 0: the preset's
+  auto boundary_size = std::make_shared<double>(-1.0);
   auto fat_prisms = std::make_shared<bool>(false);
   auto* sub = app.add_subcommand(
       "anatomy", "Generate the sample heart-torso model (tissues, fibres, stimuli, electrode targets)");
@@ -23,11 +23,11 @@ void verb_anatomy(CLI::App& app) {
   sub->add_option("--heart-scale", *scale, "Scale the heart about its base centre (1 = adult default)")
       ->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--heart-surface", *heart_surface, "Build the heart from a real biventricular surface (.vtp etc., mm; point data 'class': 1 base, 2 epicardium, 3 LV, 4 RV endocardium)");
-  sub->add_option("--skin-thickness", *skin, "Skin as a prism layer of this thickness (mm) on the outer surface; 0 = the outermost tet layer (docs/anatomy.md)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  sub->add_option("--skin-thickness", *skin, "Skin as a prism layer of this thickness (mm) on the outer surface; 0 = the outermost tet layer (default: the preset's, docs/anatomy.md)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_flag("--fat-prisms", *fat_prisms, "With --skin-thickness: the fat as a second prism layer instead of a Mesh_3 subdomain");
-  sub->add_option("--boundary-size", *boundary_size, "With --skin-thickness: size bound (mm) near the layers' base surface; 0 = none")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  sub->add_option("--boundary-size", *boundary_size, "With a skin layer: size bound (mm) near the layers' base surface; 0 = none (default: the preset's)")
+      ->check(CLI::NonNegativeNumber);
   add_output(sub, *c, "Output mesh (.vtu); sidecars <prefix>.json, <prefix>_stimuli.json, <prefix>_landmarks.json");
   add_seed(sub, *c);
   add_threads(sub, *c);
@@ -37,12 +37,12 @@ void verb_anatomy(CLI::App& app) {
     anatomy::AnatomyOptions o;
     o.preset = anatomy::preset_by_name(*preset);
     o.dims.heart_scale = *scale;
-    o.preset.skin = *skin;
-    o.preset.fat_prisms = *fat_prisms;
-    o.preset.boundary_size = *boundary_size;
-    if (*skin <= 0 && (*fat_prisms || *boundary_size > 0))
+    if (*skin >= 0) o.preset.skin = *skin;
+    if (*fat_prisms) o.preset.fat_prisms = true;
+    if (*boundary_size >= 0) o.preset.boundary_size = *boundary_size;
+    if (o.preset.skin <= 0 && (o.preset.fat_prisms || o.preset.boundary_size > 0))
       throw UsageError("--fat-prisms and --boundary-size need --skin-thickness > 0");
-    if (*skin >= o.dims.skin + o.dims.fat)
+    if (o.preset.skin >= o.dims.skin + o.dims.fat)
       throw UsageError("--skin-thickness must be below the skin + fat thickness (" +
                        std::to_string(o.dims.skin + o.dims.fat) + " mm)");
     o.seed = c->seed;

@@ -35,8 +35,12 @@ TEST_F(TinyAnatomy, ValidAndWithinTetBudget) {
 }
 
 TEST_F(TinyAnatomy, VolumesMatchTheAnalyticModelWithin10Percent) {
-  // Expected: the analytic model's volumes on an independent 1 mm grid.
-  const auto expected = analytic_volumes(TorsoDims{}, 1.0);
+  // Expected: the analytic model's volumes (with tiny's skin thickness, 5 mm of the 17 mm
+  // skin + fat) on an independent 1 mm grid.
+  const TorsoDims d = preset_dims(preset_by_name("tiny"), TorsoDims{});
+  ASSERT_DOUBLE_EQ(d.skin, 5.0);
+  ASSERT_DOUBLE_EQ(d.skin + d.fat, 17.0);
+  const auto expected = analytic_volumes(d, 1.0);
   const MeshStatistics s = mesh_statistics(a_->mesh);
   auto vol = [](const std::map<int, double>& v, const std::vector<int>& tags) {
     double x = 0;
@@ -45,12 +49,16 @@ TEST_F(TinyAnatomy, VolumesMatchTheAnalyticModelWithin10Percent) {
   };
   const std::vector<std::pair<std::vector<int>, std::vector<int>>> groups = {
       {{1, 14}, {1}}, {{2}, {2}}, {{3}, {3}}, {{7}, {7}}, {{8}, {8}}, {{9}, {9}},
-      {{10, 11}, {10, 11}}, {{12}, {12}}};
+      {{10, 11}, {10, 11}}, {{10}, {10}}, {{11}, {11}}, {{12}, {12}}};
   for (const auto& [measured_tags, expected_tags] : groups) {
     const double me = vol(s.volume, measured_tags), ex = vol(expected, expected_tags);
     EXPECT_NEAR(me / ex, 1.0, 0.10) << "tag " << measured_tags.front() << ": " << me / 1000
                                     << " ml vs " << ex / 1000 << " ml";
   }
+  // The skin is a true layer: its volume is the outer surface area times its thickness.
+  const double area = a_->sidecar["skin_layer"]["outer_area_mm2"];
+  EXPECT_NEAR(area, 5.1e5, 0.3e5); // the torso's outer surface, ~0.51 m^2
+  EXPECT_NEAR(s.volume.at(11) / (area * d.skin), 1.0, 0.10);
 }
 
 TEST_F(TinyAnatomy, FibresUnitOrthogonalAndHelixAngleFollowsTheRule) {

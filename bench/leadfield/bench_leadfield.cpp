@@ -7,6 +7,7 @@
 // (K φ = −K_i V_m(t), in batches of `batch` samples per solve call as `ecgtwin bspm`
 // does; `forward_batches` batches timed, the 601-sample total extrapolated). Prints JSON.
 // usage: bench_leadfield [n=99] [heart_fraction=0.5] [forward_batches=1] [solvers=amg,cholmod] [batch=8]
+//                        [amg_rel_tol=1e-12]
 #include "forward/ecg_simulation.h"
 #include "forward/leadfield.h"
 #include "forward/linear_solver.h"
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
   const int batches = argc > 3 ? std::atoi(argv[3]) : 1;
   const std::string solver_list = argc > 4 ? argv[4] : "amg,cholmod";
   const Eigen::Index B = argc > 5 ? std::atoi(argv[5]) : 8;
+  const double rel_tol = argc > 6 ? std::atof(argv[6]) : SolverOptions{}.rel_tol;
   std::vector<std::string> solvers;
   for (size_t a = 0, b; a <= solver_list.size(); a = b + 1) {
     b = solver_list.find(',', a);
@@ -139,6 +141,7 @@ int main(int argc, char** argv) {
   for (const std::string& name : solvers) {
     SolverOptions so;
     so.kind = parse_solver_kind(name);
+    so.rel_tol = rel_tol;
     w0 = now(), c0 = cpu();
     auto s = make_grounded_solver(K, el[0], so);
     const double setup_wall = now() - w0, setup_cpu = cpu() - c0;
@@ -149,7 +152,10 @@ int main(int argc, char** argv) {
                         {"nine_solves", {{"wall", solve_wall}, {"cpu", solve_cpu}}},
                         {"setup_and_nine_solves_cpu_with_assembly", assembly_cpu + setup_cpu + solve_cpu},
                         {"peak_gib_so_far", peak_gib()}};
-    if (auto* a = dynamic_cast<const GroundedAmg*>(s.get())) r["max_cg_iterations"] = a->last_iterations();
+    if (auto* a = dynamic_cast<const GroundedAmg*>(s.get())) {
+      r["max_cg_iterations"] = a->last_iterations();
+      r["rel_tol"] = rel_tol;
+    }
     if (Z.size()) {
       r["max_rel_diff_Z_to_first"] = (z - Z).cwiseAbs().maxCoeff() / Z.cwiseAbs().maxCoeff();
       out["solvers"][solvers[0]]["ratio_cpu_" + name + "_over_this"] =

@@ -89,6 +89,7 @@ def main():
                 t2 = time.perf_counter()
                 entry["fim_python"] = {"setup_s": t1 - t0, "solve_s": t2 - t1, "bands": bands(pts, t, exact, x0, h)}
             results.append(entry)
+            print(json.dumps(entry), file=sys.stderr, flush=True)  # each size as soon as it is done
     print(json.dumps({"units": {"time": "ms", "wall": "s", "bands": "edge lengths", "length": "mm"},
                       "problem": "point source, fibres along (1,2,3)/|.|, sheet from (-2,1,0.5), 0.6/0.4/0.2 m/s, "
                                  "20 mm block, x0 at the centre, exact times within ball_edges of x0",

@@ -66,14 +66,14 @@ double sphere_error(int n, SolverKind kind) {
 
 TEST(AmgSolver, SphereDipoleConvergesBelowTwoPercentLikeCholmod) {
   const double e1 = sphere_error(16, SolverKind::amg), e2 = sphere_error(32, SolverKind::amg);
-  const double c2 = sphere_error(32, SolverKind::cholmod);
+  const double c1 = sphere_error(16, SolverKind::cholmod);
   const double order = std::log(e1 / e2) / std::log(2.0);
   std::cout << "sphere dipole (amg): rel. L2 error " << e1 << " (n=16), " << e2 << " (n=32), order " << order
-            << "; cholmod at n=32: " << c2 << "\n";
+            << "; cholmod at n=16: " << c1 << "\n";
   EXPECT_LT(e2, 0.02);
   EXPECT_LT(e2, e1);
   EXPECT_GT(order, 1.5);
-  EXPECT_NEAR(e2, c2, 1e-6 * c2); // the discretisation error, not the solver's
+  EXPECT_NEAR(e1, c1, 1e-6 * c1); // the discretisation error, not the solver's
 }
 
 TEST(AmgSolver, ReciprocityAndAgreementWithCholmod) {

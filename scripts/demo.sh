@@ -5,16 +5,17 @@
 # variation (the 14 variants, both scaling modes, combined Sobol variants), the six tissue
 # removals and every electrode perturbation, then the figures and the HTML report, whose
 # path it prints last. Outputs go to demo-out/ (or $1). docs/pipeline.md says more.
-# The halo cannot hold the study's ±30 mm moves in the small torso: the demo then runs the
-# study on the small preset with the heart scaled by 0.7 (see below) and says so.
-# Environment: ECGTWIN_EXE (binary), ECGTWIN_SHARED (shared data, default ../shared),
+# The halo may leave the torso, so it holds the study's moves on the small model; a model
+# that `halo` refuses falls back to the heart scaled by 0.7 (see below), said as it runs.
+# Environment: ECGTWIN_EXE (binary; given, the build is skipped), ECGTWIN_SHARED (shared data, default ../shared),
 # DEMO_JOBS (make -j, default 2), DEMO_MAKEFLAGS (extra make variables, e.g. "SOBOL=4"),
 # DEMO_HALO_FLAGS (extra `halo` flags, e.g. "--radius 75").
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-$root/demo-out}
 bash "$root/scripts/install-deps.sh"
-bash "$root/scripts/build.sh"
+# A given ECGTWIN_EXE is used as it is (no build).
+[[ -n "${ECGTWIN_EXE:-}" ]] || bash "$root/scripts/build.sh"
 e="${ECGTWIN_EXE:-$root/build/apps/ecgtwin}"
 shared="${ECGTWIN_SHARED:-$root/../shared}"
 mkdir -p "$out"

@@ -12,7 +12,7 @@ void verb_leadfield(CLI::App& app) {
     std::vector<std::string> remove;
     std::string save_conductivity;
     std::string solver = "auto";
-    double tol = 1e-12;
+    double tol = 1e-10;
   };
   auto o = std::make_shared<Opts>();
   auto* sub = app.add_subcommand("leadfield", "Lead weights W (electrodes x heart nodes, phi = W Vm) of a model");
@@ -25,7 +25,7 @@ void verb_leadfield(CLI::App& app) {
   sub->add_option("--reference", o->reference, "Electrode grounded as reference (default: the first)");
   sub->add_option("--save-conductivity", o->save_conductivity, "Also write the conductivities used (JSON)");
   sub->add_option("--solver", o->solver,
-                  "Linear solver: cholmod (direct), amg (hypre BoomerAMG + CG), auto (amg from 300000 nodes)")
+                  "Linear solver: cholmod (direct), amg (hypre BoomerAMG + CG), auto (amg from 100000 nodes)")
       ->check(CLI::IsMember({"auto", "cholmod", "amg"}))
       ->capture_default_str();
   sub->add_option("--solver-tol", o->tol, "amg: relative residual per lead field")

@@ -1,7 +1,7 @@
 // The AMG-preconditioned CG solver (linear_solver.h, hypre BoomerAMG) through the same
 // verifications as CHOLMOD: the analytic potential of a current dipole in a homogeneous
 // insulated sphere (sphere_dipole.h: < 2% at n = 32, second order), reciprocity (lead
-// fields vs direct forward solves to 1e-8 relative), agreement with CHOLMOD, bitwise
+// fields vs direct forward solves to 1e-8 relative), agreement with CHOLMOD (1e-8), bitwise
 // repeatability, and its refusals.
 #include "forward/conductivity.h"
 #include "forward/lead_weights.h"
@@ -86,7 +86,7 @@ TEST(AmgSolver, ReciprocityAndAgreementWithCholmod) {
   const Eigen::MatrixXd Z = lead_fields(solver, electrodes);
   EXPECT_GT(solver.last_iterations(), 0);
   const Eigen::MatrixXd Zc = lead_fields(direct_solver, electrodes);
-  EXPECT_LT((Z - Zc).cwiseAbs().maxCoeff(), 1e-9 * Zc.cwiseAbs().maxCoeff());
+  EXPECT_LT((Z - Zc).cwiseAbs().maxCoeff(), 1e-8 * Zc.cwiseAbs().maxCoeff());
   EXPECT_EQ(Z.row(surf[0]).cwiseAbs().maxCoeff(), 0.0); // grounded
   const Eigen::Index t = find_tet(m.V, m.T, r0);
   const Eigen::VectorXd b = dipole_rhs(m.V, m.T, t, p);

@@ -2,11 +2,14 @@
 
 #include "forward/leadfield.h"
 #include "geometry/atomic_file.h"
+#include "geometry/boundary.h"
 #include "geometry/errors.h"
 #include "geometry/json_file.h"
 #include "geometry/mesh_hash.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 namespace ecgtwin {
@@ -57,17 +60,42 @@ std::vector<ElectrodeSite> read_electrode_sites(const std::string& path) {
   return out;
 }
 
+namespace {
+/// 1 for every point on a face that belongs to one tet only (the model's outer boundary).
+std::vector<char> outer_boundary_nodes(const TetMesh& model) {
+  std::vector<char> on(size_t(model.V.rows()), 0);
+  const std::vector<TetFace> faces = sorted_tet_faces(model.T);
+  for (size_t k = 0; k < faces.size();) {
+    size_t e = k + 1;
+    while (e < faces.size() && std::equal(faces[e].v, faces[e].v + 3, faces[k].v)) ++e;
+    if (e - k == 1)
+      for (int a = 0; a < 3; ++a) on[size_t(faces[k].v[a])] = 1;
+    k = e;
+  }
+  return on;
+}
+} // namespace
+
 LeadWeights compute_lead_weights(const TetMesh& model, const TagTable& tags, const Conductivities& c,
                                  const std::vector<ElectrodeSite>& sites, const LeadFieldOptions& o) {
   LeadWeights lw;
   lw.conductivities = c;
   lw.mesh_hash = mesh_hash(model);
-  // Each electrode's node: the model node nearest to its position. It is off the model
-  // when that node is farther than max_offset_mm or, on a coarse mesh, than the longest
-  // edge of the tets around that node (a point on a skin triangle is within one edge).
+  // Each electrode's node: the node of the model's outer boundary nearest to its position
+  // (an electrode sits on the skin; under a thin skin layer an interface node below it can
+  // be nearer than any skin node). It is off the model when that node is farther than
+  // max_offset_mm or, on a coarse mesh, than the longest edge of the tets around that node
+  // (a point on a skin triangle is within one edge).
+  const std::vector<char> on_boundary = outer_boundary_nodes(model);
   for (const auto& s : sites) {
-    Eigen::Index node = 0;
-    (model.V.rowwise() - s.xyz.transpose()).rowwise().squaredNorm().minCoeff(&node);
+    Eigen::Index node = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (Eigen::Index i = 0; i < model.V.rows(); ++i) {
+      if (!on_boundary[size_t(i)]) continue;
+      const double d = (model.V.row(i).transpose() - s.xyz).squaredNorm();
+      if (d < best) best = d, node = i;
+    }
+    if (node < 0) throw AlgorithmError("the model has no boundary faces to place electrode " + s.name + " on");
     double local_edge = 0;
     for (Eigen::Index t = 0; t < model.T.rows(); ++t) {
       if ((model.T.row(t).array() != int(node)).all()) continue;

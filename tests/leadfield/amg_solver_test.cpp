@@ -10,6 +10,7 @@
 #include "geometry/errors.h"
 #include "geometry/make_block.h"
 #include "sphere_dipole.h"
+#include "sphere_fixture.h"
 
 #include <gtest/gtest.h>
 #include <set>
@@ -22,19 +23,6 @@ namespace {
 constexpr double R = 50.0, sigma = 0.2;
 const Eigen::Vector3d r0(8.0, -5.0, 6.0), p(0.3, -0.5, 0.8);
 
-std::vector<int> surface_nodes(const TetMesh& m) {
-  std::vector<int> s;
-  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
-    if (std::abs(m.V.row(i).norm() - R) < 1e-9 * R) s.push_back(int(i));
-  return s;
-}
-
-Tensors iso(const TetMesh& m, double s) {
-  Tensors S = Tensors::Zero(m.T.rows(), 9);
-  S.col(0).setConstant(s); S.col(4).setConstant(s); S.col(8).setConstant(s);
-  return S;
-}
-
 SolverOptions amg() {
   SolverOptions o;
   o.kind = SolverKind::amg;
@@ -44,8 +32,8 @@ SolverOptions amg() {
 // Relative L2 error of the surface potential against the analytic series (mean-free).
 double sphere_error(int n, SolverKind kind) {
   const TetMesh m = make_ball(n, R);
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, iso(m, sigma));
-  const auto surf = surface_nodes(m);
+  const SparseMatrix K = assemble_stiffness(m.V, m.T, isotropic(m, sigma));
+  const auto surf = sphere_surface_nodes(m, R);
   SolverOptions o;
   o.kind = kind;
   const auto solver = make_grounded_solver(K, surf[0], o);
@@ -78,8 +66,8 @@ TEST(AmgSolver, SphereDipoleConvergesBelowTwoPercentLikeCholmod) {
 
 TEST(AmgSolver, ReciprocityAndAgreementWithCholmod) {
   const TetMesh m = make_ball(12, R);
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, iso(m, sigma));
-  const auto surf = surface_nodes(m);
+  const SparseMatrix K = assemble_stiffness(m.V, m.T, isotropic(m, sigma));
+  const auto surf = sphere_surface_nodes(m, R);
   const GroundedAmg solver(K, surf[0], amg());
   const GroundedCholesky direct_solver(K, surf[0]);
   const std::vector<int> electrodes = {surf[5], surf[surf.size() / 3], surf[surf.size() / 2], surf.back()};
@@ -138,7 +126,7 @@ TEST(AmgSolver, LeadWeightsByteIdenticalAtOneAndTwoThreads) {
 
 TEST(AmgSolver, AutomaticChoosesBySize) {
   const TetMesh m = make_ball(4, R);
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, iso(m, sigma));
+  const SparseMatrix K = assemble_stiffness(m.V, m.T, isotropic(m, sigma));
   SolverOptions o;
   EXPECT_EQ(make_grounded_solver(K, 0, o)->name(), "cholmod");
   o.amg_from_nodes = K.rows();
@@ -158,13 +146,13 @@ TEST(AmgSolver, RefusesDisconnectedModelAndBadGround) {
   m.V << a.V, b.V;
   m.T.resize(a.T.rows() + b.T.rows(), 4);
   m.T << a.T, (b.T.array() + int(a.V.rows())).matrix();
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, iso(m, sigma));
+  const SparseMatrix K = assemble_stiffness(m.V, m.T, isotropic(m, sigma));
   EXPECT_THROW(GroundedAmg(K, 0, amg()), AlgorithmError);
   EXPECT_THROW(GroundedAmg(K, int(K.rows()), amg()), UsageError);
   // Too few iterations for the tolerance: a clear AlgorithmError, not a wrong answer.
   SolverOptions few = amg();
   few.max_iterations = 1;
-  const SparseMatrix Ka = assemble_stiffness(a.V, a.T, iso(a, sigma));
+  const SparseMatrix Ka = assemble_stiffness(a.V, a.T, isotropic(a, sigma));
   const GroundedAmg s(Ka, 0, few);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(Ka.rows());
   rhs[Ka.rows() - 1] = 1;

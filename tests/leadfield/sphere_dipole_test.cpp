@@ -5,6 +5,7 @@
 #include "forward/leadfield.h"
 #include "geometry/make_block.h"
 #include "sphere_dipole.h"
+#include "sphere_fixture.h"
 
 #include <gtest/gtest.h>
 #include <set>
@@ -16,24 +17,11 @@ namespace {
 constexpr double R = 50.0, sigma = 0.2;
 const Eigen::Vector3d r0(8.0, -5.0, 6.0), p(0.3, -0.5, 0.8);
 
-std::vector<int> surface_nodes(const TetMesh& m) {
-  std::vector<int> s;
-  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
-    if (std::abs(m.V.row(i).norm() - R) < 1e-9 * R) s.push_back(int(i));
-  return s;
-}
-
-Tensors iso(const TetMesh& m, double s) {
-  Tensors S = Tensors::Zero(m.T.rows(), 9);
-  S.col(0).setConstant(s); S.col(4).setConstant(s); S.col(8).setConstant(s);
-  return S;
-}
-
 // Relative L2 error of the FEM surface potential (direct solve), both sides mean-free.
 double sphere_error(int n) {
   const TetMesh m = make_ball(n, R);
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, iso(m, sigma));
-  const auto surf = surface_nodes(m);
+  const SparseMatrix K = assemble_stiffness(m.V, m.T, isotropic(m, sigma));
+  const auto surf = sphere_surface_nodes(m, R);
   const GroundedCholesky solver(K, surf[0]);
   Eigen::Vector3d where;
   const Eigen::VectorXd phi = solver.solve(ball_dipole_rhs(m, r0, 8.0, p, where));
@@ -69,8 +57,8 @@ TEST(SphereDipole, SurfacePotentialConvergesBelowTwoPercent) {
 
 TEST(SphereDipole, ReciprocityLeadFieldsMatchDirectSolve) {
   const TetMesh m = make_ball(12, R);
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, iso(m, sigma));
-  const auto surf = surface_nodes(m);
+  const SparseMatrix K = assemble_stiffness(m.V, m.T, isotropic(m, sigma));
+  const auto surf = sphere_surface_nodes(m, R);
   const GroundedCholesky solver(K, surf[0]);
   const std::vector<int> electrodes = {surf[5], surf[surf.size() / 3], surf[surf.size() / 2], surf.back()};
   const Eigen::MatrixXd Z = lead_fields(solver, electrodes);
@@ -98,7 +86,7 @@ TEST(SphereDipole, LeadWeightsReproduceBidomainForwardSolve) {
   Conductivities c = conductivity_table("study-a");
   const SparseMatrix K = assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, c, HeartPart::bulk));
   const SparseMatrix Ki = assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, c, HeartPart::intra));
-  const auto surf = surface_nodes(m);
+  const auto surf = sphere_surface_nodes(m, R);
   const GroundedCholesky solver(K, surf[0]);
   std::set<int> heart_set;
   for (Eigen::Index t = 0; t < m.T.rows(); ++t)

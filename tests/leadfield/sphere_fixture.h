@@ -1,0 +1,24 @@
+#pragma once
+// Small helpers shared by the sphere verifications (sphere_dipole_test, amg_solver_test):
+// the nodes on the surface of a ball of radius R centred at the origin, and a constant
+// isotropic conductivity.
+#include "forward/stiffness.h"
+#include "geometry/mesh.h"
+
+#include <cmath>
+#include <vector>
+
+/// Ids of the nodes at distance R (within 1e-9 R) from the origin.
+inline std::vector<int> sphere_surface_nodes(const ecgtwin::TetMesh& m, double R) {
+  std::vector<int> s;
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    if (std::abs(m.V.row(i).norm() - R) < 1e-9 * R) s.push_back(int(i));
+  return s;
+}
+
+/// #T by 9 row-major tensors s·I (S/m).
+inline ecgtwin::Tensors isotropic(const ecgtwin::TetMesh& m, double s) {
+  ecgtwin::Tensors S = ecgtwin::Tensors::Zero(m.T.rows(), 9);
+  S.col(0).setConstant(s); S.col(4).setConstant(s); S.col(8).setConstant(s);
+  return S;
+}

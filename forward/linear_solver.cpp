@@ -32,6 +32,9 @@ void ensure_mpi() {
   setenv("OMPI_MCA_btl", "self", 0);
   setenv("OMPI_MCA_btl_base_warn_component_unused", "0", 0);
   setenv("OMPI_MCA_mpi_warn_on_fork", "0", 0);
+  // Open MPI's hwloc prints "[hwloc/linux] failed to find sysfs cpu topology" on stderr
+  // where /sys is not mounted (containers, chroots); the topology is not used here.
+  setenv("HWLOC_HIDE_ERRORS", "2", 0);
   if (MPI_Init(nullptr, nullptr) != MPI_SUCCESS) throw AlgorithmError("AMG solver: MPI_Init failed (hypre needs MPI)");
   HYPRE_Init();
   std::atexit([] {

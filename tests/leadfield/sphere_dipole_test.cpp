@@ -25,14 +25,7 @@ double sphere_error(int n) {
   const GroundedCholesky solver(K, surf[0]);
   Eigen::Vector3d where;
   const Eigen::VectorXd phi = solver.solve(ball_dipole_rhs(m, r0, 8.0, p, where));
-  Eigen::VectorXd a(surf.size()), h(surf.size());
-  for (size_t i = 0; i < surf.size(); ++i) {
-    a[i] = sphere_dipole_potential(m.V.row(surf[i]).transpose(), where, p, R, sigma);
-    h[i] = phi[surf[i]];
-  }
-  a.array() -= a.mean();
-  h.array() -= h.mean();
-  return (h - a).norm() / a.norm();
+  return sphere_surface_error(m, surf, phi, where, p, R, sigma);
 }
 
 } // namespace

@@ -4,6 +4,7 @@
 // isotropic conductivity.
 #include "forward/stiffness.h"
 #include "geometry/mesh.h"
+#include "sphere_dipole.h"
 
 #include <cmath>
 #include <vector>
@@ -21,4 +22,19 @@ inline ecgtwin::Tensors isotropic(const ecgtwin::TetMesh& m, double s) {
   ecgtwin::Tensors S = ecgtwin::Tensors::Zero(m.T.rows(), 9);
   S.col(0).setConstant(s); S.col(4).setConstant(s); S.col(8).setConstant(s);
   return S;
+}
+
+/// Relative L2 error of the FEM potential phi on the surface nodes against the analytic
+/// potential of the dipole p at `where` (sphere_dipole_potential), both sides mean-free.
+inline double sphere_surface_error(const ecgtwin::TetMesh& m, const std::vector<int>& surf,
+                                   const Eigen::VectorXd& phi, const Eigen::Vector3d& where,
+                                   const Eigen::Vector3d& p, double R, double sigma) {
+  Eigen::VectorXd a(surf.size()), h(surf.size());
+  for (size_t i = 0; i < surf.size(); ++i) {
+    a[i] = sphere_dipole_potential(m.V.row(surf[i]).transpose(), where, p, R, sigma);
+    h[i] = phi[surf[i]];
+  }
+  a.array() -= a.mean();
+  h.array() -= h.mean();
+  return (h - a).norm() / a.norm();
 }

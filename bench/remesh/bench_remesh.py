@@ -1,150 +1,191 @@
 #!/usr/bin/python3
-"""Remesh benchmark (issue 5), printing JSON lines:
-  1. `halo` once on MODEL (time, peak memory, sphere, cut tissues);
-  2. N random combined transformations within the halo's bounds (seeded), each through
-     transform + remesh + the full conformity/quality check of tests/remesh/remesh_check.py:
-     per variant remesh time, peak memory, halo tets, min dihedral, or refused (exit 1);
-  3. on the boundary triangles of the first valid variant (the sphere + the moved heart
-     surface): TetGen (`tetgen -pYq`, a separate program), Gmsh alone (Delaunay and HXT,
-     `ecgtwin remesh --iterations 0`) and ecgtwin (Gmsh + CGAL): time, tets, min dihedral.
-Usage: bench_remesh.py [--model /work/data/small.vtu] [--variants 200] [--work DIR]
-       [--halo-args "..."]   (ECGTWIN = the binary)
+"""Remesh robustness and time benchmark (issue 5). Prints JSON lines:
+  1. {"step": "halo"}: `ecgtwin halo MODEL` once (wall/CPU s, peak MiB, radius and why, the
+     halo boundary, the tissues that become halo tissue, the carving, the counts);
+  2. {"step": "variant"} per variant, in list order: the 14 study variants of
+     `ecgtwin cohort --plan study` (first --study of them), then --variants random combined
+     moves drawn uniformly within the plan's bounds (translations RL/SI +-30, PA +-10 mm,
+     rotations +-10 deg about each cardiac axis AB/RL/PA, scaling +-10 %; seeded by --seed,
+     steps in cohort's order: scale, rotate ab/rl/pa, translate rl/pa/si, same axes.json).
+     Each: `transform` then `remesh` (wall/CPU s and peak MiB by /usr/bin/time, bounded by
+     --timeout), then the outcome:
+       valid            exit 0 and the written mesh passes every conformity check of
+                        tests/remesh/remesh_check.py (outer and heart bit-identical, each
+                        interface triangle shared by one halo tet and one outer/heart tet, no
+                        duplicate points, no inverted/flat tet) and its min dihedral is at
+                        least remesh's floor (--min-dihedral of --remesh-args, default 12);
+       refused_clearance / refused_quality / refused_other
+                        exit 1 with nothing written (quality: "minimum dihedral angle" in the
+                        message; clearance: "clearance"; other: any other reason);
+       failed           a crash (signal), a hang (--timeout), an exit other than 0/1, a mesh
+                        written on exit 1, or a written mesh that fails a check.
+  3. {"step": "summary"}: the counts of each outcome (all, study, random), remesh time and
+     peak memory (median/max), the min dihedral range of the valid variants, methods kept.
+--jobs J runs J variants at once (process pool); the list, the seeds and the output order do
+not depend on J. Work files go under --work (variant meshes deleted unless --keep).
+Usage: bench_remesh.py [--model /work/data/small.vtu] [--variants 200] [--study 14]
+       [--jobs 2] [--seed 2026] [--work DIR] [--halo-args "..."] [--remesh-args "..."]
+       [--timeout 1200]        (ECGTWIN = the ecgtwin binary)
 """
-import argparse, json, os, shlex, subprocess, sys, time
+import argparse, concurrent.futures as cf, json, os, re, shlex, statistics, sys
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, "..", "..", "tests", "remesh"))
-import remesh_check as rc  # noqa: E402
-import meshio  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_util import EXE, rc, timed, cpu  # noqa: E402
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--model", default="/work/data/small.vtu")
-ap.add_argument("--variants", type=int, default=200)
-ap.add_argument("--work", default="/tmp/bench_remesh")
+ap.add_argument("--variants", type=int, default=200, help="random combined moves after the study ones")
+ap.add_argument("--study", type=int, default=14, help="how many of the 14 study variants come first")
+ap.add_argument("--seed", type=int, default=2026)
+ap.add_argument("--jobs", type=int, default=1)
+ap.add_argument("--work", default="/tmp/bench-remesh-s4/robustness")
 ap.add_argument("--halo-args", default="")
-ap.add_argument("--max-translation", type=float, default=None)
+ap.add_argument("--remesh-args", default="")
+ap.add_argument("--timeout", type=float, default=1200.0, help="bound of one remesh run, s (a longer run is a hang)")
+ap.add_argument("--keep", action="store_true", help="keep the variant meshes")
 a = ap.parse_args()
-EXE = os.environ.get("ECGTWIN", "ecgtwin")
 os.makedirs(a.work, exist_ok=True)
 os.chdir(a.work)
+remesh_args = shlex.split(a.remesh_args)
+floor = 12.0
+for k, w in enumerate(remesh_args):
+    if w == "--min-dihedral":
+        floor = float(remesh_args[k + 1])
 
 
-def timed(cmd):
-    t = time.perf_counter()
-    p = subprocess.run(["/usr/bin/time", "-f", "%M", *map(str, cmd)], capture_output=True, text=True)
-    dt = time.perf_counter() - t
-    lines = p.stderr.strip().splitlines()
-    mem = int(lines[-1]) / 1024 if lines and lines[-1].isdigit() else None
-    return p, dt, mem, "\n".join(lines[:-1])
+def emit(rec):
+    print(json.dumps(rec), flush=True)
 
 
-halo_args = shlex.split(a.halo_args)
-p, dt, mem, err = timed([EXE, "halo", a.model, *halo_args, "-o", "h", "-q"])
-if p.returncode != 0:
-    print(json.dumps({"step": "halo", "exit": p.returncode, "error": err}))
+# 1. halo, axes, the study plan
+r = timed([EXE, "halo", a.model, *shlex.split(a.halo_args), "-o", "h", "-q"])
+if r["exit"] != 0:
+    emit({"step": "halo", "exit": r["exit"], "error": r["stderr"]})
     sys.exit(1)
 hj = json.load(open("h/halo.json"))
-print(json.dumps({"step": "halo", "seconds": dt, "peak_mib": mem, "radius": hj["radius_choice"],
-                  "sphere": hj["sphere"], "cut_tissues": hj["cut_tissues"], "counts": hj["counts"],
-                  "layer_min_dihedral_deg": hj["layer"]["min_dihedral_deg"]}))
-subprocess.run([EXE, "axes", "h/heart.vtu", "-o", "axes.json", "-q"], check=True)
-# bounds: from the halo's own choice when it chose the radius from the study bound
-T = a.max_translation
-if T is None:
-    T = 30.0
-    for i, w in enumerate(halo_args):
-        if w == "--max-translation":
-            T = float(halo_args[i + 1])
-ROT, S = 10.0, 1.1
-for i, w in enumerate(halo_args):
-    if w == "--max-rotation": ROT = float(halo_args[i + 1])
-    if w == "--max-scale": S = float(halo_args[i + 1])
-rng = np.random.default_rng(2026)
-counts = {"valid": 0, "refused": 0, "failed": 0}
-times, mems, first = [], [], None
-for i in range(a.variants):
-    args = rc.random_move_args(rng, T, ROT, S)
-    subprocess.run([EXE, "transform", "h/heart.vtu", "--axes", "axes.json", *args, "-o", f"hv{i}.vtu", "-q"], check=True)
-    p, dt, mem, err = timed([EXE, "remesh", "--halo", "h/halo.json", "--heart", f"hv{i}.vtu", "-o", f"v{i}.vtu",
-                             "--json", f"q{i}.json", "-q"])
-    rec = {"step": "variant", "i": i, "transform": " ".join(args), "exit": p.returncode, "seconds": dt, "peak_mib": mem}
-    if p.returncode == 1 and "clearance" in err:
-        counts["refused"] += 1
-        rec["refused"] = err
-        os.remove(f"hv{i}.vtu")
-    elif p.returncode == 0:
-        try:
-            n, dmin = rc.check_variant("h/outer.vtu", f"hv{i}.vtu", f"v{i}.vtu")
-            q = json.load(open(f"q{i}.json"))
-            rec.update(halo_tets=n, min_dihedral_deg=dmin, method=q["method"], remesh_seconds=q["seconds"])
-            counts["valid"] += 1
-            times.append(dt), mems.append(mem)
-            if first is None:
-                first = i
-        except AssertionError as e:
-            counts["failed"] += 1
-            rec["failed"] = str(e)
-        os.remove(f"v{i}.vtu")
-        if first != i:
-            os.remove(f"hv{i}.vtu")
-    else:
-        counts["failed"] += 1
-        rec["failed"] = err
-    print(json.dumps(rec), flush=True)
-print(json.dumps({"step": "robustness", "variants": a.variants, **counts,
-                  "remesh_seconds_median": float(np.median(times)) if times else None,
-                  "remesh_seconds_max": max(times) if times else None,
-                  "peak_mib_max": max(mems) if mems else None}))
-if first is None:
-    sys.exit(0)
+emit({"step": "halo", "model": a.model, "wall": r["wall"], "cpu": cpu(r), "peak_mib": r["peak_mib"],
+      **{k: hj[k] for k in ("radius_choice", "clearance", "boundary", "reference_clearance", "halo_tissues", "carve", "counts")}})
+for cmd in ([EXE, "axes", "h/heart.vtu", "-o", "axes.json", "-q"],
+            [EXE, "cohort", "--plan", "study", "--axes", "axes.json", "-o", "plan_study.json", "-q"]):
+    r = timed(cmd)
+    if r["exit"] != 0:
+        emit({"step": cmd[1], "exit": r["exit"], "error": r["stderr"]})
+        sys.exit(1)
+plan = json.load(open("plan_study.json"))
+B = plan["bounds"]
 
-# Side by side on the same boundary triangles.
-o, h = meshio.read("h/outer.vtu"), meshio.read(f"hv{first}.vtu")
-sphere = np.fromfile("h/sphere.nod", dtype="<i4")
-To, Th = rc.tets(o), rc.tets(h)
-F, own = rc.faces_of(To)
-u, idx, cnt = np.unique(F, axis=0, return_index=True, return_counts=True)
-bf = u[cnt == 1]
-onsph = np.zeros(len(o.points), bool)
-onsph[sphere] = True
-SF = bf[onsph[bf].all(axis=1)]
-Fh, _ = rc.faces_of(Th)
-uh, ch = np.unique(Fh, axis=0, return_counts=True)
-HF = uh[ch == 1]
-hp = np.unique(HF)
-P = np.concatenate([o.points[sphere], h.points[hp]])
-sid = {int(v): i for i, v in enumerate(sphere)}
-hid = {int(v): len(sphere) + i for i, v in enumerate(hp)}
-tri = [[sid[int(v)] for v in f] for f in SF] + [[hid[int(v)] for v in f] for f in HF]
-hole = h.points[Th[0]].mean(axis=0)
-with open("b.smesh", "w") as f:
-    f.write(f"{len(P)} 3 0 0\n")
-    for i, x in enumerate(P):
-        f.write(f"{i} {x[0]!r} {x[1]!r} {x[2]!r}\n")
-    f.write(f"{len(tri)} 0\n")
-    for t in tri:
-        f.write(f"3 {t[0]} {t[1]} {t[2]}\n")
-    f.write(f"1\n0 {hole[0]!r} {hole[1]!r} {hole[2]!r}\n0\n")
-p, dt, mem, err = timed(["tetgen", "-pYqQ", "b.smesh"])
-rec = {"step": "compare", "tool": "tetgen -pYq", "boundary_triangles": len(tri), "exit": p.returncode, "seconds": dt, "peak_mib": mem}
-if p.returncode == 0:
-    node = np.loadtxt("b.1.node", skiprows=1, comments="#")[:, 1:4]
-    ele = np.loadtxt("b.1.ele", skiprows=1, comments="#", dtype=np.int64)[:, 1:5]
-    ele -= 1 if ele.min() == 1 else 0
-    vol = rc.signed_volume(node, ele)
-    ele = np.where((vol < 0)[:, None], ele[:, [0, 1, 3, 2]], ele)
-    rec.update(tets=len(ele), min_dihedral_deg=float(rc.dihedral_min(node, ele).min()),
-               kept_boundary_points=bool(np.array_equal(node[:len(P)], P)))
-print(json.dumps(rec), flush=True)
-for name, extra in (("gmsh delaunay alone", ["--iterations", "0", "--min-dihedral-goal", "0"]), ("gmsh hxt alone", ["--iterations", "0", "--algorithm", "hxt", "--min-dihedral-goal", "0"]),
-                    ("ecgtwin (gmsh delaunay + cgal)", []), ("ecgtwin (gmsh hxt + cgal)", ["--algorithm", "hxt"])):
-    p, dt, mem, err = timed([EXE, "remesh", "--halo", "h/halo.json", "--heart", f"hv{first}.vtu", "-o", "c.vtu", "--json", "c.json", "-q", *extra])
-    rec = {"step": "compare", "tool": name, "exit": p.returncode, "seconds": dt, "peak_mib": mem}
-    if p.returncode == 0:
-        q = json.load(open("c.json"))
-        rec.update(tets=q["halo"]["tets"], min_dihedral_deg=q["halo"]["min_dihedral_deg"], meshing_seconds=q["seconds"],
-                   method=q["method"], histogram=q["halo"]["min_dihedral_histogram"]["counts"])
+
+def step_args(steps):
+    out = []
+    for s in steps:
+        if s["op"] == "scale":
+            out += ["--scale", f"{s['factor']:g}"]
+        elif s["op"] == "rotate":
+            out += ["--rotate", f"{s['axis']}={s['deg']:g}"]
+        else:
+            out += ["--translate", f"{s['axis']}={s['mm']:g}"]
+    return out
+
+
+variants = [("study", v["name"], step_args(v["steps"])) for v in plan["variants"][:a.study]]
+rng = np.random.default_rng(a.seed)
+for k in range(a.variants):
+    x = rng.uniform(-1, 1, size=7)
+    args = ["--scale", f"{1 + x[0] * B['sca']:.5f}"]
+    args += [w for j, ax in enumerate(("ab", "rl", "pa")) for w in ("--rotate", f"{ax}={x[1 + j] * B['rot-' + ax]:.4f}")]
+    args += [w for j, ax in enumerate(("rl", "pa", "si")) for w in ("--translate", f"{ax}={x[4 + j] * B['tra-' + ax]:.4f}")]
+    variants.append(("random", f"r{k:03d}", args))
+
+
+# 2. one variant: transform, remesh, classify, check
+def run_variant(i):
+    group, name, args = variants[i]
+    hv, vv, qj = f"hv{i}.vtu", f"v{i}.vtu", f"q{i}.json"
+    rec = {"step": "variant", "i": i, "group": group, "name": name, "transform": " ".join(args)}
+    t = timed([EXE, "transform", "h/heart.vtu", "--axes", "axes.json", *args, "-o", hv, "-q"])
+    if t["exit"] != 0:
+        rec.update(outcome="failed", reason="transform: exit %s: %s" % (t["exit"], t["stderr"]))
+        return rec
+    r = timed([EXE, "remesh", "--halo", "h/halo.json", "--heart", hv, "-o", vv, "--json", qj, "-q", *remesh_args],
+              timeout=a.timeout)
+    rec.update(exit=r["exit"], wall=r["wall"], cpu=cpu(r), user=r["user"], sys=r["sys"], peak_mib=r["peak_mib"])
+    msg = r["stderr"]
+    wrote = os.path.exists(vv)
+    if r["exit"] is None:
+        rec.update(outcome="failed", reason=f"hang: killed after {a.timeout} s")
+    elif "signal" in r or r["exit"] not in (0, 1):
+        rec.update(outcome="failed", reason=f"crash or exit {r['exit']}: {msg}")
+    elif r["exit"] == 1:
+        rec["stderr_lines"] = msg.count("\n") + 1 if msg else 0
+        rec["reason"] = msg
+        if wrote:
+            rec["outcome"] = "failed"
+            rec["reason"] = "exit 1 but a mesh was written: " + msg
+        elif "minimum dihedral angle" in msg:
+            rec["outcome"] = "refused_quality"
+            m = re.search(r"minimum dihedral angle of ([0-9.]+)", msg)
+            rec["best_min_dihedral_deg"] = float(m.group(1)) if m else None
+        elif "clearance" in msg:
+            rec["outcome"] = "refused_clearance"
+            m = re.search(r"clearance ([-0-9.]+) mm", msg)
+            rec["clearance_mm"] = float(m.group(1)) if m else None
+        else:
+            rec["outcome"] = "refused_other"
     else:
-        rec["error"] = err
-    print(json.dumps(rec), flush=True)
+        try:
+            n, dmin = rc.check_variant("h/outer.vtu", hv, vv, min_dihedral=0.0)
+            q = json.load(open(qj))
+            rec.update(halo_tets=int(n), min_dihedral_deg=float(dmin), method=q["method"], seconds=q["seconds"],
+                       candidates=[{k: c.get(k) for k in ("name", "tets", "min_dihedral_deg", "seconds", "note") if k in c}
+                                   for c in q["candidates"]],
+                       histogram_10deg=q["halo"]["min_dihedral_histogram"]["counts"])
+            if dmin < floor:
+                rec.update(outcome="failed", reason=f"written with min dihedral {dmin:.3f} < floor {floor}")
+            else:
+                rec["outcome"] = "valid"
+        except AssertionError as e:
+            rec.update(outcome="failed", reason=f"conformity check: {e}")
+    for f in ([hv, vv] if not a.keep else []):
+        if os.path.exists(f):
+            os.remove(f)
+    return rec
+
+
+OUTCOMES = ("valid", "refused_clearance", "refused_quality", "refused_other", "failed")
+recs = []
+idx = range(len(variants))
+if a.jobs > 1:
+    with cf.ProcessPoolExecutor(max_workers=a.jobs) as ex:
+        for rec in ex.map(run_variant, idx):
+            emit(rec), recs.append(rec)
+else:
+    for i in idx:
+        rec = run_variant(i)
+        emit(rec), recs.append(rec)
+
+
+# 3. summary
+def counts(rs):
+    return {o: sum(1 for x in rs if x.get("outcome") == o) for o in OUTCOMES}
+
+
+def stats(key, rs):
+    v = [x[key] for x in rs if x.get(key) is not None]
+    return {"median": statistics.median(v), "max": max(v), "min": min(v)} if v else None
+
+
+valid = [x for x in recs if x.get("outcome") == "valid"]
+meshed = [x for x in recs if x.get("outcome") in ("valid", "refused_quality", "failed") and x.get("wall") is not None]
+methods = {}
+for x in valid:
+    methods[x["method"]] = methods.get(x["method"], 0) + 1
+emit({"step": "summary", "model": a.model, "variants": len(recs), "jobs": a.jobs, "seed": a.seed,
+      "remesh_args": a.remesh_args, "floor_deg": floor, **counts(recs),
+      "study": counts([x for x in recs if x["group"] == "study"]),
+      "random": counts([x for x in recs if x["group"] == "random"]),
+      "remesh_wall_s": stats("wall", meshed), "remesh_cpu_s": stats("cpu", meshed),
+      "peak_mib": stats("peak_mib", meshed), "valid_min_dihedral_deg": stats("min_dihedral_deg", valid),
+      "valid_halo_tets": stats("halo_tets", valid),
+      "refused_quality_best_deg": stats("best_min_dihedral_deg", [x for x in recs if x.get("outcome") == "refused_quality"]),
+      "methods_kept": methods, "units": {"time": "s", "memory": "MiB", "angle": "deg"}})

@@ -31,7 +31,7 @@ import argparse, concurrent.futures as cf, json, os, re, shlex, statistics, sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_util import EXE, rc, timed, cpu  # noqa: E402
+from bench_util import EXE, rc, timed, cpu, step_args  # noqa: E402
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--model", default="/work/data/small.vtu")
@@ -74,18 +74,6 @@ for cmd in ([EXE, "axes", "h/heart.vtu", "-o", "axes.json", "-q"],
         sys.exit(1)
 plan = json.load(open("plan_study.json"))
 B = plan["bounds"]
-
-
-def step_args(steps):
-    out = []
-    for s in steps:
-        if s["op"] == "scale":
-            out += ["--scale", f"{s['factor']:g}"]
-        elif s["op"] == "rotate":
-            out += ["--rotate", f"{s['axis']}={s['deg']:g}"]
-        else:
-            out += ["--translate", f"{s['axis']}={s['mm']:g}"]
-    return out
 
 
 variants = [("study", v["name"], step_args(v["steps"])) for v in plan["variants"][:a.study]]

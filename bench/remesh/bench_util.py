@@ -73,3 +73,16 @@ def quality(P, T):
 
 def cpu(r):
     return None if r.get("user") is None else round(r["user"] + r["sys"], 2)
+
+
+def step_args(steps):
+    """`ecgtwin transform` flags of a plan.json variant's steps (`ecgtwin cohort`)."""
+    out = []
+    for s in steps:
+        if s["op"] == "scale":
+            out += ["--scale", f"{s['factor']:g}"]
+        elif s["op"] == "rotate":
+            out += ["--rotate", f"{s['axis']}={s['deg']:g}"]
+        else:
+            out += ["--translate", f"{s['axis']}={s['mm']:g}"]
+    return out

@@ -21,13 +21,14 @@
                         written on exit 1, or a written mesh that fails a check.
   3. {"step": "summary"}: the counts of each outcome (all, study, random), remesh time and
      peak memory (median/max), the min dihedral range of the valid variants, methods kept.
+--stop-at HH:MM (UTC) leaves the variants not started by then out (outcome not_run, counted).
 --jobs J runs J variants at once (process pool); the list, the seeds and the output order do
 not depend on J. Work files go under --work (variant meshes deleted unless --keep).
 Usage: bench_remesh.py [--model /work/data/small.vtu] [--variants 200] [--study 14]
        [--jobs 2] [--seed 2026] [--work DIR] [--halo-args "..."] [--remesh-args "..."]
        [--timeout 1200]        (ECGTWIN = the ecgtwin binary)
 """
-import argparse, concurrent.futures as cf, json, os, re, shlex, statistics, sys
+import argparse, concurrent.futures as cf, json, os, re, shlex, statistics, sys, time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -44,6 +45,7 @@ ap.add_argument("--halo-args", default="")
 ap.add_argument("--remesh-args", default="")
 ap.add_argument("--timeout", type=float, default=1200.0, help="bound of one remesh run, s (a longer run is a hang)")
 ap.add_argument("--keep", action="store_true", help="keep the variant meshes")
+ap.add_argument("--stop-at", default=None, help="UTC HH:MM: variants not started by then are not run (outcome not_run)")
 a = ap.parse_args()
 os.makedirs(a.work, exist_ok=True)
 os.chdir(a.work)
@@ -91,6 +93,9 @@ def run_variant(i):
     group, name, args = variants[i]
     hv, vv, qj = f"hv{i}.vtu", f"v{i}.vtu", f"q{i}.json"
     rec = {"step": "variant", "i": i, "group": group, "name": name, "transform": " ".join(args)}
+    if a.stop_at and time.strftime("%H:%M", time.gmtime()) >= a.stop_at:
+        rec["outcome"] = "not_run"
+        return rec
     t = timed([EXE, "transform", "h/heart.vtu", "--axes", "axes.json", *args, "-o", hv, "-q"])
     if t["exit"] != 0:
         rec.update(outcome="failed", reason="transform: exit %s: %s" % (t["exit"], t["stderr"]))
@@ -140,7 +145,7 @@ def run_variant(i):
     return rec
 
 
-OUTCOMES = ("valid", "refused_clearance", "refused_quality", "refused_other", "failed")
+OUTCOMES = ("valid", "refused_clearance", "refused_quality", "refused_other", "failed", "not_run")
 recs = []
 idx = range(len(variants))
 if a.jobs > 1:

@@ -130,7 +130,7 @@ def run_variant(i):
             n, dmin = rc.check_variant("h/outer.vtu", hv, vv, min_dihedral=0.0)
             q = json.load(open(qj))
             rec.update(halo_tets=int(n), min_dihedral_deg=float(dmin), method=q["method"], seconds=q["seconds"],
-                       candidates=[{k: c.get(k) for k in ("name", "tets", "min_dihedral_deg", "seconds", "note") if k in c}
+                       candidates=[{k: c.get(k) for k in ("name", "tets", "min_dihedral_deg", "seconds", "failed", "note") if k in c}
                                    for c in q["candidates"]],
                        histogram_10deg=q["halo"]["min_dihedral_histogram"]["counts"])
             if dmin < floor:
@@ -139,7 +139,7 @@ def run_variant(i):
                 rec["outcome"] = "valid"
         except AssertionError as e:
             rec.update(outcome="failed", reason=f"conformity check: {e}")
-    for f in ([hv, vv] if not a.keep else []):
+    for f in ([hv, vv, f"hv{i}.transform.json"] if not a.keep else []):
         if os.path.exists(f):
             os.remove(f)
     return rec

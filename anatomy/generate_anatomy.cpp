@@ -10,6 +10,7 @@
 #include "anatomy/transmural.h"
 #include "anatomy/wall_islands.h"
 #include "geometry/atomic_file.h"
+#include "geometry/boundary.h"
 #include "geometry/errors.h"
 #include "geometry/io/read_mesh.h"
 #include "geometry/tag_table.h"
@@ -30,18 +31,8 @@ void say(const AnatomyOptions& o, const std::string& s) {
 
 /// Boundary faces (used by exactly one tet): the tet of each.
 std::vector<Eigen::Index> boundary_tets(const TetMesh& m) {
-  std::map<std::array<int, 3>, std::pair<int, Eigen::Index>> faces;
-  for (Eigen::Index t = 0; t < m.T.rows(); ++t)
-    for (int k = 0; k < 4; ++k) {
-      std::array<int, 3> f{m.T(t, (k + 1) % 4), m.T(t, (k + 2) % 4), m.T(t, (k + 3) % 4)};
-      std::sort(f.begin(), f.end());
-      auto& e = faces[f];
-      e.first += 1;
-      e.second = t;
-    }
   std::vector<Eigen::Index> out;
-  for (const auto& [f, e] : faces)
-    if (e.first == 1) out.push_back(e.second);
+  for (const std::uint32_t code : single_face_codes(m.T)) out.push_back(static_cast<Eigen::Index>(code / 4));
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;

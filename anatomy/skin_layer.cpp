@@ -1,6 +1,7 @@
 #include "anatomy/skin_layer.h"
 
 #include "anatomy/mesh_statistics.h"
+#include "geometry/boundary.h"
 #include "geometry/errors.h"
 
 #include <algorithm>
@@ -32,20 +33,13 @@ std::array<std::array<int, 4>, 3> split_prism(const std::array<int, 6>& v) {
 }
 
 SkinLayerReport add_skin_layer(TetMesh& m, const OuterPoint& outer, int tag) {
-  // Boundary faces (used by one tet), oriented outwards (away from the tet's 4th node).
-  std::map<std::array<int, 3>, std::pair<int, std::array<int, 4>>> faces;
-  for (Eigen::Index t = 0; t < m.T.rows(); ++t)
-    for (int k = 0; k < 4; ++k) {
-      std::array<int, 3> key{m.T(t, (k + 1) % 4), m.T(t, (k + 2) % 4), m.T(t, (k + 3) % 4)};
-      std::sort(key.begin(), key.end());
-      auto& e = faces[key];
-      e.first += 1;
-      e.second = {m.T(t, (k + 1) % 4), m.T(t, (k + 2) % 4), m.T(t, (k + 3) % 4), m.T(t, k)};
-    }
+  // Boundary faces (used by one tet), in ascending sorted-id order, oriented outwards
+  // (away from the tet's 4th node).
   std::vector<std::array<int, 3>> bf;
-  for (const auto& [key, e] : faces) {
-    if (e.first != 1) continue;
-    std::array<int, 4> f = e.second;
+  for (const std::uint32_t code : single_face_codes(m.T)) {
+    const auto t = static_cast<Eigen::Index>(code / 4);
+    const int k = static_cast<int>(code % 4);
+    std::array<int, 4> f{m.T(t, (k + 1) % 4), m.T(t, (k + 2) % 4), m.T(t, (k + 3) % 4), m.T(t, k)};
     const Eigen::Vector3d a = m.V.row(f[0]), b = m.V.row(f[1]), c = m.V.row(f[2]), o = m.V.row(f[3]);
     if ((b - a).cross(c - a).dot(o - a) > 0) std::swap(f[1], f[2]);
     bf.push_back({f[0], f[1], f[2]});

@@ -64,14 +64,8 @@ namespace {
 /// 1 for every point on a face that belongs to one tet only (the model's outer boundary).
 std::vector<char> outer_boundary_nodes(const TetMesh& model) {
   std::vector<char> on(size_t(model.V.rows()), 0);
-  const std::vector<TetFace> faces = sorted_tet_faces(model.T);
-  for (size_t k = 0; k < faces.size();) {
-    size_t e = k + 1;
-    while (e < faces.size() && std::equal(faces[e].v, faces[e].v + 3, faces[k].v)) ++e;
-    if (e - k == 1)
-      for (int a = 0; a < 3; ++a) on[size_t(faces[k].v[a])] = 1;
-    k = e;
-  }
+  for (const std::uint32_t code : single_face_codes(model.T))
+    for (int a = 0; a < 3; ++a) on[size_t(model.T(code >> 2, kTetFaces[code & 3][a]))] = 1;
   return on;
 }
 } // namespace

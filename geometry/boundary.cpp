@@ -86,6 +86,18 @@ std::vector<TetFace> sorted_tet_faces(const Tets& T) {
   return faces;
 }
 
+std::vector<std::uint32_t> single_face_codes(const Tets& T) {
+  const std::vector<TetFace> faces = sorted_tet_faces(T);
+  std::vector<std::uint32_t> out;
+  for (size_t i = 0; i < faces.size();) {
+    size_t j = i + 1;
+    while (j < faces.size() && same_face(faces[i], faces[j])) ++j;
+    if (j - i == 1) out.push_back(faces[i].code);
+    i = j;
+  }
+  return out;
+}
+
 Boundary boundary_of(const TetMesh& m, const std::vector<int>& tags) {
   const std::vector<char> in = tag_mask(m.tag, tags);
   const std::vector<TetFace> faces = sorted_tet_faces(m.T);

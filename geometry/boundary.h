@@ -26,6 +26,10 @@ extern const int kTetFaces[4][3];
 /// does not depend on the thread count.
 std::vector<TetFace> sorted_tet_faces(const Tets& T);
 
+/// Codes (4·tet + local face) of the faces used by exactly one tet, the mesh's outer
+/// boundary, in ascending order of their sorted point ids (sorted_tet_faces order).
+std::vector<std::uint32_t> single_face_codes(const Tets& T);
+
 /// A set of faces taken from tets, in parent ids.
 struct Boundary {
   Tris F;                        ///< #F by 3 parent point ids, normal out of the set

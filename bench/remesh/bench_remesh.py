@@ -21,6 +21,7 @@
                         written on exit 1, or a written mesh that fails a check.
   3. {"step": "summary"}: the counts of each outcome (all, study, random), remesh time and
      peak memory (median/max), the min dihedral range of the valid variants, methods kept.
+--only I,J,... runs those indices of the list only (same list, same seeds).
 --stop-at HH:MM (UTC) leaves the variants not started by then out (outcome not_run, counted).
 --jobs J runs J variants at once (process pool); the list, the seeds and the output order do
 not depend on J. Work files go under --work (variant meshes deleted unless --keep).
@@ -45,6 +46,7 @@ ap.add_argument("--halo-args", default="")
 ap.add_argument("--remesh-args", default="")
 ap.add_argument("--timeout", type=float, default=1200.0, help="bound of one remesh run, s (a longer run is a hang)")
 ap.add_argument("--keep", action="store_true", help="keep the variant meshes")
+ap.add_argument("--only", default=None, help="comma-separated indices of the list to run (the others are left out)")
 ap.add_argument("--stop-at", default=None, help="UTC HH:MM: variants not started by then are not run (outcome not_run)")
 a = ap.parse_args()
 os.makedirs(a.work, exist_ok=True)
@@ -147,7 +149,7 @@ def run_variant(i):
 
 OUTCOMES = ("valid", "refused_clearance", "refused_quality", "refused_other", "failed", "not_run")
 recs = []
-idx = range(len(variants))
+idx = [int(x) for x in a.only.split(",")] if a.only else range(len(variants))
 if a.jobs > 1:
     with cf.ProcessPoolExecutor(max_workers=a.jobs) as ex:
         for rec in ex.map(run_variant, idx):

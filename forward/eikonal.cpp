@@ -221,6 +221,7 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
     }
   }
 
+  const eikonal_detail::FactorContext fctx(V, nf, o.sources, o.factor_metric_tolerance, o.factor_min_cos);
   EikonalStats st;
   const std::clock_t c1 = std::clock();
   st.setup_cpu = double(c1 - c0) / CLOCKS_PER_SEC;
@@ -262,21 +263,20 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
           // Only a tet with a vertex released this round can lower the value, and only
           // if its smallest time plus the height of the node above the face does.
           if (!fresh) continue;
-          double T4[4] = {u[tv[0]], u[tv[1]], u[tv[2]], u[tv[3]]};
-          T4[l] = kInf;
-          const double lower = std::min(std::min(T4[0], T4[1]), std::min(T4[2], T4[3]));
+          const int* o3 = others[l];
+          const double Tf[3] = {u[tv[o3[0]]], u[tv[o3[1]]], u[tv[o3[2]]]};
+          const double lower = std::min(std::min(Tf[0], Tf[1]), Tf[2]);
           if (lower + K[t].height[l] >= best) continue;
-          LocalMin c = eikonal_detail::tet_update(K[t].k, l, T4);
+          const eikonal_detail::LocalGram lg = eikonal_detail::local_gram(K[t].k, l);
+          LocalMin c = eikonal_detail::tet_update(lg, Tf[0], Tf[1], Tf[2]);
           if (!factored) {
             best = std::min(best, c.t);
             continue;
           }
           if (!(c.t < kInf)) continue;
-          const int f[3] = {tv[others[l][0]], tv[others[l][1]], tv[others[l][2]]};
-          const double Tf[3] = {T4[others[l][0]], T4[others[l][1]], T4[others[l][2]]};
+          const int f[3] = {tv[o3[0]], tv[o3[1]], tv[o3[2]]};
           const double x[3] = {V(i, 0), V(i, 1), V(i, 2)};
-          const int cs = factor_correct(c, best, K[t].k, &metrics(t, 0), x, f, Tf, V, nf, o.sources,
-                                        o.factor_metric_tolerance, o.factor_min_cos);
+          const int cs = factor_correct(c, best, K[t].k, lg, &metrics(t, 0), x, f, Tf, fctx);
           if (c.t < best) best = c.t, best_src = cs;
         }
         next[k] = best;

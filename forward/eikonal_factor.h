@@ -30,73 +30,113 @@ inline double quad(const double* m, double dx, double dy, double dz) {
   return m[0] * dx * dx + m[3] * dy * dy + m[5] * dz * dz + 2 * (m[1] * dx * dy + m[2] * dx * dz + m[4] * dy * dz);
 }
 
-/// The factored correction of candidate c (node at x, face vertices f[3] with times Tf[3],
-/// a tet with edge Gram matrix K and metric mt): for a source s of the vertices with a
-/// positive weight, adds T0_s(p*) − Σ wⱼ T0_s(xⱼ) (≤ 0: T0 is convex), i.e. interpolates
-/// u = T − T0_s linearly instead of T; with several such sources (where fronts meet) the
-/// smallest result. A source is used only where its factor describes the local front: the
-/// tet's metric within `metric_tol` of the source's (Frobenius, relative), and the
-/// characteristic x − p* within acos(min_cos) of the ray from the source (both in the
-/// source's metric); the corrected face value never goes below max_j (Tⱼ − |p* − xⱼ|) in
-/// the tet's metric (T is 1-Lipschitz there). Returns the source used (that of the
-/// heaviest vertex when none is). Skipped when it cannot make c beat `best`: |correction|
-/// ≤ d²/(2ρ) for a face of diameter d at distance ρ ≥ min rⱼ − d from the source (the
-/// Hessian of a norm is ≤ M/|y|), taken 4 times larger, d from the tet's metric.
-inline int factor_correct(LocalMin& c, double best, const std::array<double, 6>& K, const double* mt,
-                          const double* x, const int* f, const double* Tf, const Points& V,
-                          const std::vector<NodeFactor>& nf, const std::vector<FactorSource>& sources,
-                          double metric_tol, double min_cos) {
-  int cand[3], nc = 0, heavy = 0;
+/// What the factored correction reads besides the candidate: the coordinates, each node's
+/// factor, the sources, per source tol²·|M_s|²_F, and the guards' options.
+struct FactorContext {
+  const Points& V;
+  const std::vector<NodeFactor>& nf;
+  const std::vector<FactorSource>& sources;
+  std::vector<double> tol_norm2; ///< metric_tol² · |M_s|²_F per source
+  double min_cos;
+
+  FactorContext(const Points& V_, const std::vector<NodeFactor>& nf_, const std::vector<FactorSource>& s,
+                double metric_tol, double min_cos_)
+      : V(V_), nf(nf_), sources(s), min_cos(min_cos_) {
+    for (const FactorSource& f : s) {
+      const auto& m = f.metric;
+      const double n2 = m[0] * m[0] + m[3] * m[3] + m[5] * m[5] + 2 * (m[1] * m[1] + m[2] * m[2] + m[4] * m[4]);
+      tol_norm2.push_back(metric_tol * metric_tol * n2);
+    }
+  }
+};
+
+/// The factored correction of candidate c (node at x, face vertices f[3] with times Tf[3]
+/// and metric products lg, a tet with edge Gram matrix K and metric mt): for a source s of
+/// the vertices with a positive weight, adds T0_s(p*) − Σ wⱼ T0_s(xⱼ) (≤ 0: T0 is convex),
+/// i.e. interpolates u = T − T0_s linearly instead of T; with several such sources (where
+/// fronts meet) the smallest result. A source is used only where its factor describes the
+/// local front: the tet's metric within `metric_tol` of the source's (Frobenius,
+/// relative), and the characteristic x − p* within acos(min_cos) of the ray from the
+/// source (both in the source's metric); the corrected face value never goes below
+/// max_j (Tⱼ − |p* − xⱼ|) in the tet's metric (T is 1-Lipschitz there). Returns the source
+/// used (that of the heaviest vertex when none is). Skipped when it cannot make c beat
+/// `best`: |correction| ≤ Σ wⱼ |xⱼ − p*|² / (2ρ) at distance ρ ≥ min rⱼ − d from the source
+/// (the Hessian of a norm is ≤ M/|y|; d the tet's diameter), taken 4 times larger, the
+/// lengths in the tet's metric; and when p* is a vertex (the correction is 0). Square
+/// roots are taken only where a comparison cannot be made on squares.
+inline int factor_correct(LocalMin& c, double best, const std::array<double, 6>& K, const LocalGram& lg,
+                          const double* mt, const double* x, const int* f, const double* Tf,
+                          const FactorContext& fc) {
+  int cand[3], nc = 0, heavy = 0, npos = 0;
   double rmin = kInf;
   for (int j = 0; j < 3; ++j) {
     if (c.w[j] > c.w[heavy]) heavy = j;
     if (!(c.w[j] > 0)) continue;
-    const NodeFactor& n = nf[f[j]];
+    ++npos;
+    const NodeFactor& n = fc.nf[f[j]];
     rmin = std::min(rmin, n.r);
-    if (n.s >= 0 && std::find(cand, cand + nc, n.s) == cand + nc) cand[nc++] = n.s;
+    if (n.s >= 0 && n.s != (nc > 0 ? cand[0] : -1) && n.s != (nc > 1 ? cand[1] : -1)) cand[nc++] = n.s;
   }
-  const int fallback = nf[f[heavy]].s;
-  if (nc == 0) return fallback;
-  const double d2 = std::max({K[0], K[3], K[5], K[0] - 2 * K[1] + K[3], K[0] - 2 * K[2] + K[5],
-                              K[3] - 2 * K[4] + K[5]});
-  const double d = std::sqrt(d2);
-  if (rmin > 2 * d && c.t - 2 * d2 / (rmin - d) >= best) return fallback;
+  const int fallback = fc.nf[f[heavy]].s;
+  if (nc == 0 || npos < 2) return fallback;
+  // Skip when rmin > 2d and c.t − 4·Σ wⱼ|xⱼ − p*|²/(2(rmin − d)) >= best, i.e.
+  // δ(rmin − d) >= 2·D2 with δ = c.t − best > 0, D2 = Σ wⱼ Pⱼⱼ − |x − p*|² (tet metric),
+  // on squares: A = δ·rmin − 2·D2 >= δ·d.
+  const double delta = c.t - best;
+  if (delta > 0) {
+    const double d2 = std::max({K[0], K[3], K[5], K[0] - 2 * K[1] + K[3], K[0] - 2 * K[2] + K[5],
+                                K[3] - 2 * K[4] + K[5]});
+    if (rmin * rmin > 4 * d2) {
+      const double D2 = std::max(c.w[0] * lg.Paa + c.w[1] * lg.Pbb + c.w[2] * lg.Pcc - c.dist * c.dist, 0.0);
+      const double A = delta * rmin - 2 * D2;
+      if (A >= 0 && A * A >= delta * delta * d2) return fallback;
+    }
+  }
+  const Points& V = fc.V;
   double p[3] = {0, 0, 0};
   for (int j = 0; j < 3; ++j)
     if (c.w[j] > 0)
       for (int k = 0; k < 3; ++k) p[k] += c.w[j] * V(f[j], k);
   const double a[3] = {x[0] - p[0], x[1] - p[1], x[2] - p[2]};
+  const double min_cos = fc.min_cos, min_cos2 = min_cos * min_cos;
   double corr = 0;
   int used = fallback;
   for (int q = 0; q < nc; ++q) {
-    const FactorSource& src = sources[cand[q]];
+    const FactorSource& src = fc.sources[cand[q]];
     const double* ms = src.metric.data();
-    double diff = 0, norm = 0;
-    for (int k = 0; k < 6; ++k) {
-      const double wk = (k == 1 || k == 2 || k == 4) ? 2 : 1;
-      diff += wk * (mt[k] - ms[k]) * (mt[k] - ms[k]), norm += wk * ms[k] * ms[k];
-    }
-    if (!(diff <= metric_tol * metric_tol * norm)) continue;
+    const double e0 = mt[0] - ms[0], e1 = mt[1] - ms[1], e2 = mt[2] - ms[2], e3 = mt[3] - ms[3],
+                 e4 = mt[4] - ms[4], e5 = mt[5] - ms[5];
+    const double diff = e0 * e0 + e3 * e3 + e5 * e5 + 2 * (e1 * e1 + e2 * e2 + e4 * e4);
+    if (!(diff <= fc.tol_norm2[cand[q]])) continue;
     const double b[3] = {x[0] - src.x0.x(), x[1] - src.x0.y(), x[2] - src.x0.z()};
     const double aa = quad(ms, a[0], a[1], a[2]), bb = quad(ms, b[0], b[1], b[2]);
-    const double ab = 0.5 * (quad(ms, a[0] + b[0], a[1] + b[1], a[2] + b[2]) - aa - bb);
-    if (!(ab >= min_cos * std::sqrt(aa * bb))) continue;
+    const double ab = ms[0] * a[0] * b[0] + ms[3] * a[1] * b[1] + ms[5] * a[2] * b[2] +
+                      ms[1] * (a[0] * b[1] + a[1] * b[0]) + ms[2] * (a[0] * b[2] + a[2] * b[0]) +
+                      ms[4] * (a[1] * b[2] + a[2] * b[1]);
+    // ab >= min_cos·sqrt(aa·bb), on squares when min_cos >= 0.
+    if (min_cos >= 0 ? !(ab >= 0 && ab * ab >= min_cos2 * aa * bb) : !(ab >= min_cos * std::sqrt(aa * bb)))
+      continue;
     double lin = 0;
     for (int j = 0; j < 3; ++j)
       if (c.w[j] > 0) {
-        const NodeFactor& n = nf[f[j]];
+        const NodeFactor& n = fc.nf[f[j]];
         lin += c.w[j] * (n.s == cand[q] ? n.r : source_distance(src, V(f[j], 0), V(f[j], 1), V(f[j], 2)));
       }
     const double e = std::min(source_distance(src, p[0], p[1], p[2]) - lin, 0.0);
     if (e < corr) corr = e, used = cand[q];
   }
   if (corr < 0) {
-    // T is 1-Lipschitz in the tet's metric: T(p*) >= Tj - |p* - xj|.
-    const double face = c.t - std::sqrt(std::max(quad(mt, a[0], a[1], a[2]), 0.0));
+    // T is 1-Lipschitz in the tet's metric: T(p*) >= Tj − |p* − xj|. The corrected face
+    // value face + corr is raised to that floor only where Tj − face − corr > |p* − xj|.
+    const double face = c.t - c.dist;
+    double dist2[3];
+    face_distances2(lg, c.w, dist2);
     double floor = -kInf;
-    for (int j = 0; j < 3; ++j)
-      if (c.w[j] > 0)
-        floor = std::max(floor, Tf[j] - std::sqrt(std::max(quad(mt, p[0] - V(f[j], 0), p[1] - V(f[j], 1), p[2] - V(f[j], 2)), 0.0)));
+    for (int j = 0; j < 3; ++j) {
+      if (!(c.w[j] > 0)) continue;
+      const double g = Tf[j] - face - corr;
+      if (g > 0 && g * g > dist2[j]) floor = std::max(floor, Tf[j] - std::sqrt(dist2[j]));
+    }
     c.t += std::max(corr, std::min(floor - face, 0.0));
   }
   return used;

@@ -12,10 +12,12 @@ namespace ecgtwin::eikonal_detail {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// A candidate: time and barycentric weights of the minimiser on the face (a, b, c).
+/// A candidate: time, barycentric weights of the minimiser p on the face (a, b, c) and
+/// the metric distance |x − p| of the vertex to it (t = Σ wⱼ Tⱼ + dist).
 struct LocalMin {
   double t = kInf;
   double w[3] = {0, 0, 0};
+  double dist = 0;
 };
 
 /// Interior stationary point of T(p) + |x − p|_M over the edge p = x_k + μ (x_j − x_k),
@@ -31,38 +33,47 @@ inline LocalMin edge_interior(double Tj, double Tk, double Pjj, double Pjk, doub
   const double h = std::max(Pkk - g * g / G, 0.0);
   const double n = std::sqrt(h / s);
   const double mu = (-g - n * dT) / G;
-  if (mu > 0 && mu < 1) r.t = Tk + mu * dT + n, r.w[0] = mu, r.w[1] = 1 - mu;
+  if (mu > 0 && mu < 1) r.t = Tk + mu * dT + n, r.w[0] = mu, r.w[1] = 1 - mu, r.dist = n;
   return r;
 }
 
+/// The metric products P(j, k) = (x_l − x_j)ᵀ M (x_l − x_k) of the three other vertices
+/// (a, b, c, increasing) of local vertex l.
 struct LocalGram {
   double Paa, Pbb, Pcc, Pab, Pac, Pbc;
-  int a, b, c;
 };
 
-/// P(j, k) = (x_l − x_j)ᵀ M (x_l − x_k) for the three other vertices of local vertex l,
-/// from the tet's edge Gram matrix K = (k11, k12, k13, k22, k23, k33) of e_k = x_k − x_0.
-inline LocalGram local_gram(const std::array<double, 6>& K, int l) {
+template <int L>
+inline LocalGram local_gram_l(const std::array<double, 6>& K) {
+  // g4[i][j] = e_iᵀ M e_j with e_0 = 0, e_k = x_k − x_0; constant-folded for fixed L.
   const double g4[4][4] = {{0, 0, 0, 0},
                            {0, K[0], K[1], K[2]},
                            {0, K[1], K[3], K[4]},
                            {0, K[2], K[4], K[5]}};
-  static const int others[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
-  const int a = others[l][0], b = others[l][1], c = others[l][2];
-  auto P = [&](int j, int k) { return g4[l][l] - g4[l][k] - g4[j][l] + g4[j][k]; };
-  return {P(a, a), P(b, b), P(c, c), P(a, b), P(a, c), P(b, c), a, b, c};
+  constexpr int a = L == 0 ? 1 : 0, b = L <= 1 ? 2 : 1, c = L <= 2 ? 3 : 2;
+  auto P = [&](int j, int k) { return g4[L][L] - g4[L][k] - g4[j][L] + g4[j][k]; };
+  return {P(a, a), P(b, b), P(c, c), P(a, b), P(a, c), P(b, c)};
+}
+
+/// P(j, k) for local vertex l from the tet's edge Gram matrix K = (k11, k12, k13, k22,
+/// k23, k33) of e_k = x_k − x_0.
+inline LocalGram local_gram(const std::array<double, 6>& K, int l) {
+  switch (l) {
+  case 0: return local_gram_l<0>(K);
+  case 1: return local_gram_l<1>(K);
+  case 2: return local_gram_l<2>(K);
+  default: return local_gram_l<3>(K);
+  }
 }
 
 inline void take(LocalMin& best, const LocalMin& c, int i, int j) {
-  if (c.t < best.t) best = LocalMin{}, best.t = c.t, best.w[i] = c.w[0], best.w[j] = c.w[1];
+  if (c.t < best.t) best = LocalMin{}, best.t = c.t, best.w[i] = c.w[0], best.w[j] = c.w[1], best.dist = c.dist;
 }
 
-/// The exact Hopf-Lax update of local vertex `l` of a tet from the opposite face
-/// (a, b, c) = the other local vertices in increasing order. Infinite vertex times
-/// restrict the minimum to the finite edge or vertex. T4: the times of the 4 vertices.
-inline LocalMin tet_update(const std::array<double, 6>& K, int l, const double* T4) {
-  const LocalGram q = local_gram(K, l);
-  const double Ta = T4[q.a], Tb = T4[q.b], Tc = T4[q.c];
+/// The exact Hopf-Lax update of a vertex from the opposite face (a, b, c) with metric
+/// products q and face times Ta, Tb, Tc. Infinite times restrict the minimum to the
+/// finite edge or vertex.
+inline LocalMin tet_update(const LocalGram& q, double Ta, double Tb, double Tc) {
   const double Paa = q.Paa, Pbb = q.Pbb, Pcc = q.Pcc, Pab = q.Pab, Pac = q.Pac, Pbc = q.Pbc;
   const bool fa = Ta < kInf, fb = Tb < kInf, fc = Tc < kInf;
   LocalMin best;
@@ -73,18 +84,19 @@ inline LocalMin tet_update(const std::array<double, 6>& K, int l, const double* 
     const double g1 = Pac - Pcc, g2 = Pbc - Pcc;
     const double det = G11 * G22 - G12 * G12;
     if (det > 1e-14 * G11 * G22) {
-      const double i11 = G22 / det, i22 = G11 / det, i12 = -G12 / det;
+      const double id = 1 / det;
       const double d1 = Ta - Tc, d2 = Tb - Tc;
-      const double w1 = i11 * d1 + i12 * d2, w2 = i12 * d1 + i22 * d2;
-      const double s = 1 - (d1 * w1 + d2 * w2);
+      // w = G⁻¹ d·det, l0 = −G⁻¹ g·det (scaled by det until needed).
+      const double w1 = G22 * d1 - G12 * d2, w2 = G11 * d2 - G12 * d1;
+      const double s = 1 - (d1 * w1 + d2 * w2) * id;
       if (s > 0) {
-        const double l01 = -(i11 * g1 + i12 * g2), l02 = -(i12 * g1 + i22 * g2);
+        const double l01 = (G12 * g2 - G22 * g1) * id, l02 = (G12 * g1 - G11 * g2) * id;
         const double h = std::max(Pcc + g1 * l01 + g2 * l02, 0.0);
-        const double n = std::sqrt(h / s);
-        const double l1 = l01 - n * w1, l2 = l02 - n * w2;
+        const double n = std::sqrt(h / s), nd = n * id;
+        const double l1 = l01 - nd * w1, l2 = l02 - nd * w2;
         if (l1 >= 0 && l2 >= 0 && l1 + l2 <= 1) {
           best.t = Tc + l1 * d1 + l2 * d2 + n;
-          best.w[0] = l1, best.w[1] = l2, best.w[2] = 1 - l1 - l2;
+          best.w[0] = l1, best.w[1] = l2, best.w[2] = 1 - l1 - l2, best.dist = n;
           return best;
         }
       }
@@ -92,15 +104,27 @@ inline LocalMin tet_update(const std::array<double, 6>& K, int l, const double* 
   }
   // The minimum lies on the boundary of the finite part of the face: vertex candidates
   // (one square root each), then the edges' interior stationary points.
-  const double va = fa ? Ta + std::sqrt(Paa) : kInf, vb = fb ? Tb + std::sqrt(Pbb) : kInf;
-  const double vc = fc ? Tc + std::sqrt(Pcc) : kInf;
-  if (va < best.t) best = LocalMin{}, best.t = va, best.w[0] = 1;
-  if (vb < best.t) best = LocalMin{}, best.t = vb, best.w[1] = 1;
-  if (vc < best.t) best = LocalMin{}, best.t = vc, best.w[2] = 1;
+  const double ra = std::sqrt(Paa), rb = std::sqrt(Pbb), rc = std::sqrt(Pcc);
+  const double va = fa ? Ta + ra : kInf, vb = fb ? Tb + rb : kInf, vc = fc ? Tc + rc : kInf;
+  if (va < best.t) best = LocalMin{}, best.t = va, best.w[0] = 1, best.dist = ra;
+  if (vb < best.t) best = LocalMin{}, best.t = vb, best.w[1] = 1, best.dist = rb;
+  if (vc < best.t) best = LocalMin{}, best.t = vc, best.w[2] = 1, best.dist = rc;
   if (fa && fb) take(best, edge_interior(Ta, Tb, Paa, Pab, Pbb), 0, 1);
   if (fa && fc) take(best, edge_interior(Ta, Tc, Paa, Pac, Pcc), 0, 2);
   if (fb && fc) take(best, edge_interior(Tb, Tc, Pbb, Pbc, Pcc), 1, 2);
   return best;
+}
+
+/// |p − x_j|² in the tet's metric for the minimiser p = Σ wₖ xₖ of the face and each face
+/// vertex j: P_jj − 2 Σₖ wₖ P_jk + Σₖₘ wₖ wₘ P_km (no coordinates needed).
+inline void face_distances2(const LocalGram& q, const double* w, double* out) {
+  const double sa = w[0] * q.Paa + w[1] * q.Pab + w[2] * q.Pac;
+  const double sb = w[0] * q.Pab + w[1] * q.Pbb + w[2] * q.Pbc;
+  const double sc = w[0] * q.Pac + w[1] * q.Pbc + w[2] * q.Pcc;
+  const double Q = w[0] * sa + w[1] * sb + w[2] * sc;
+  out[0] = std::max(q.Paa - 2 * sa + Q, 0.0);
+  out[1] = std::max(q.Pbb - 2 * sb + Q, 0.0);
+  out[2] = std::max(q.Pcc - 2 * sc + Q, 0.0);
 }
 
 } // namespace ecgtwin::eikonal_detail

@@ -1,5 +1,6 @@
 // Point-source verification and timing on a structured block, printing JSON. Usage:
-//   eikonal_block N [--size MM] [--ball EDGES] [--threads K] [--scheme factored|plain] [--write PREFIX]
+//   eikonal_block N [--size MM] [--ball EDGES] [--threads K] [--scheme factored|plain] [--rel-tol R]
+//               [--write PREFIX]
 // N cubes per side (6 Kuhn tets each), block [0,size]^3, source at the centre, fibres at
 // an arbitrary angle, 0.6/0.4/0.2 m/s; nodes within `ball` edge lengths get the exact
 // time. --write PREFIX stores PREFIX.points.f64 (#V×3), PREFIX.tets.i32 (#T×4),
@@ -21,11 +22,11 @@ using namespace ecgtwin;
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::cerr << "usage: eikonal_block N [--size MM] [--ball EDGES] [--threads K] [--scheme factored|plain] "
-                 "[--write PREFIX]\n";
+                 "[--rel-tol R] [--write PREFIX]\n";
     return 2;
   }
   const int n = std::stoi(argv[1]);
-  double size = 20, ball = 2.5;
+  double size = 20, ball = 2.5, rel_tol = -1;
   int threads = 0;
   std::string write, scheme = "factored";
   for (int a = 2; a + 1 < argc; a += 2) {
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
     else if (k == "--threads") threads = std::stoi(v);
     else if (k == "--write") write = v;
     else if (k == "--scheme") scheme = v;
+    else if (k == "--rel-tol") rel_tol = std::stod(v);
 
   }
   std::unique_ptr<tbb::global_control> gc;
@@ -53,7 +55,8 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   const TetMetrics metrics = uniform_metrics(m.T.rows(), p);
   EikonalStats st;
-  const EikonalOptions eo = scheme == "plain" ? EikonalOptions{} : point_source_factored(p, init);
+  EikonalOptions eo = scheme == "plain" ? EikonalOptions{} : point_source_factored(p, init);
+  if (rel_tol >= 0) eo.rel_tolerance = rel_tol;
   const Eigen::VectorXd t = solve_eikonal(m.V, m.T, metrics, init, eo, &st);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json j;
@@ -65,6 +68,8 @@ int main(int argc, char** argv) {
   j["edge"] = h;
   j["ball_edges"] = ball;
   j["threads"] = threads;
+  j["rel_tolerance"] = eo.rel_tolerance;
+  j["changes_per_node"] = double(st.changes) / double(m.V.rows());
   j["wall"] = secs;
   j["setup_cpu"] = st.setup_cpu;
   j["solve_cpu"] = st.solve_cpu;

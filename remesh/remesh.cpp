@@ -8,6 +8,12 @@
 namespace ecgtwin {
 
 namespace {
+RemeshCandidate named(const std::string& name, long tets = 0, double min_dihedral = 0, double seconds = 0) {
+  RemeshCandidate c;
+  c.name = name, c.tets = tets, c.min_dihedral = min_dihedral, c.seconds = seconds;
+  return c;
+}
+
 double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -92,11 +98,30 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
   // minimum dihedral angle wins.
   auto alg_name = [](int a) { return std::string(a == 10 ? "hxt" : a == 1 ? "delaunay" : "algorithm " + std::to_string(a)); };
   auto t = std::chrono::steady_clock::now();
+  // The optimiser on a candidate mesh (in place, with its name and minimum angle), kept if
+  // it does not lower the minimum dihedral angle (it cannot, by construction).
+  auto optimize = [&](RegionMesh& mesh, double& min_deg, std::string& name) {
+    if (!(o.optimize.target_deg > 0)) return;
+    const auto t1 = std::chrono::steady_clock::now();
+    RemeshCandidate cand = named(name + " + optimize");
+    cand.optimized = true;
+    try {
+      RegionMesh x = optimize_halo(mesh, int(nb), boundary, o.optimize, o.optimize_seconds, cand.optimizer);
+      const QualitySummary q = summarize_quality(tet_quality(x.V, x.T));
+      cand.tets = x.T.rows(), cand.min_dihedral = q.min_dihedral;
+      if (q.min_dihedral >= min_deg) mesh = std::move(x), min_deg = q.min_dihedral, name = cand.name;
+    } catch (const AlgorithmError& e) {
+      cand.note = e.what();
+    }
+    cand.seconds = since(t1);
+    r.seconds_optimize += since(t1);
+    r.candidates.push_back(cand);
+  };
   RegionMesh g = fill_region(P, SF, {HF}, o.fill);
   r.seconds_gmsh = since(t);
   r.gmsh_tets = g.T.rows();
   r.gmsh = summarize_quality(tet_quality(g.V, g.T));
-  r.candidates.push_back({"gmsh " + alg_name(o.fill.algorithm), g.T.rows(), r.gmsh.min_dihedral, r.seconds_gmsh, ""});
+  r.candidates.push_back(named("gmsh " + alg_name(o.fill.algorithm), g.T.rows(), r.gmsh.min_dihedral, r.seconds_gmsh));
   RegionMesh best = g;
   double best_min = r.gmsh.min_dihedral;
   r.method = r.candidates.back().name;
@@ -111,7 +136,7 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
     for (long v = 0; v < halo.outer.V.rows(); ++v) outer_to_halo(v) = outer_local[size_t(v)];
     const std::vector<Shell> shells{make_shell(halo.outer.V, halo.outer.T, outer_to_halo, halo.boundary_triangles, std::max(1, o.outer_rings)),
                                     make_shell(heart.V, heart.T, heart_to_halo, hF, o.heart_rings)};
-    RemeshCandidate cand{r.method + " + cgal", 0, 0, 0, ""};
+    RemeshCandidate cand = named(r.method + " + cgal");
     try {
       RegionMesh c = improve_halo(best, int(nb), boundary, HF, SF, shells, io);
       const QualitySummary q = summarize_quality(tet_quality(c.V, c.T));
@@ -123,21 +148,28 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
     r.seconds_cgal = cand.seconds = since(t);
     r.candidates.push_back(cand);
   }
+  optimize(best, best_min, r.method);
   if (best_min < o.min_dihedral_goal) {
     t = std::chrono::steady_clock::now();
     FillOptions other = o.fill;
     other.algorithm = o.fill.algorithm == 10 ? 1 : 10;
-    RemeshCandidate cand{"gmsh " + alg_name(other.algorithm), 0, 0, 0, ""};
+    RemeshCandidate cand = named("gmsh " + alg_name(other.algorithm));
+    RegionMesh h;
     try {
-      RegionMesh h = fill_region(P, SF, {HF}, other);
+      h = fill_region(P, SF, {HF}, other);
       const QualitySummary q = summarize_quality(tet_quality(h.V, h.T));
       cand.tets = h.T.rows(), cand.min_dihedral = q.min_dihedral;
-      if (q.min_dihedral > best_min) best = std::move(h), best_min = q.min_dihedral, r.method = cand.name;
     } catch (const AlgorithmError& e) {
       cand.note = e.what();
     }
     cand.seconds = since(t);
     r.candidates.push_back(cand);
+    if (cand.note.empty()) {
+      double h_min = cand.min_dihedral;
+      std::string h_name = cand.name;
+      optimize(h, h_min, h_name);
+      if (h_min > best_min) best = std::move(h), best_min = h_min, r.method = h_name;
+    }
   }
   if (best_min < o.min_dihedral) {
     std::string tried;
@@ -201,6 +233,13 @@ nlohmann::ordered_json report_json(const RemeshReport& r) {
   for (const auto& c : r.candidates) {
     nlohmann::ordered_json e{{"name", c.name}, {"tets", c.tets}, {"min_dihedral_deg", c.min_dihedral}, {"seconds", c.seconds}};
     if (!c.note.empty()) e["failed"] = c.note;
+    if (c.optimized) {
+      const OptimizeReport& p = c.optimizer;
+      e["optimizer"] = {{"min_dihedral_before_deg", p.before_min_deg}, {"min_dihedral_after_deg", p.after_min_deg},
+                        {"below_target_before", p.below_target_before}, {"below_target_after", p.below_target_after},
+                        {"flips23", p.flips23}, {"flips32", p.flips32}, {"edge_removals", p.edge_removals},
+                        {"smooths", p.smooths}, {"insertions", p.insertions}, {"passes", p.passes}, {"seconds", p.seconds}};
+    }
     cands.push_back(e);
   }
   j["candidates"] = cands;
@@ -212,7 +251,7 @@ nlohmann::ordered_json report_json(const RemeshReport& r) {
                              {"halo", {r.outer_points + r.heart_points, r.outer_points + r.heart_points + r.halo_points}}}},
                  {"cells", {{"outer", {0, r.outer_tets}}, {"heart", {r.outer_tets, r.outer_tets + r.heart_tets}},
                             {"halo", {r.outer_tets + r.heart_tets, r.outer_tets + r.heart_tets + r.halo_tets}}}}};
-  j["seconds"] = {{"gmsh", r.seconds_gmsh}, {"cgal", r.seconds_cgal}, {"total", r.seconds_total}};
+  j["seconds"] = {{"gmsh", r.seconds_gmsh}, {"cgal", r.seconds_cgal}, {"optimize", r.seconds_optimize}, {"total", r.seconds_total}};
   return j;
 }
 

@@ -1,11 +1,12 @@
 #pragma once
 /// `ecgtwin remesh`: the halo between the fixed halo boundary of the outer part and a moved
-/// heart is built afresh (Gmsh, every boundary triangle kept), improved by CGAL with frozen
-/// boundaries, checked, and assembled with the outer part and the heart (docs/remesh.md).
+/// heart is built afresh (Gmsh, every boundary triangle kept), improved by the tet optimiser
+/// (remesh/optimize.h; optionally CGAL first) with frozen boundaries, checked, and assembled with the outer part and the heart (docs/remesh.md).
 #include "geometry/mesh_quality.h"
 #include "geometry/tag_table.h"
 #include "remesh/halo.h"
 #include "remesh/improve.h"
+#include "remesh/optimize.h"
 
 #include <nlohmann/json.hpp>
 
@@ -13,18 +14,23 @@ namespace ecgtwin {
 
 struct RemeshOptions {
   FillOptions fill;            ///< initial tetrahedralisation (Gmsh)
-  int iterations = 3;          ///< CGAL passes; 0: no CGAL pass
+  int iterations = 0;          ///< CGAL passes; 0 (default): no CGAL pass (docs/remesh.md: slower, and worse)
   double cgal_seconds = 120;   ///< bound of the CGAL run
   /// Cells loaded around the halo in the CGAL pass (subdomain 0): the outer part's cells
   /// within this many vertex rings of the halo boundary, and the heart's (<= 0: all of it).
   int outer_rings = 2, heart_rings = 0;
   double clearance = -1;       ///< mm; < 0: the halo.json "clearance"
   /// If the best minimum dihedral angle so far is below this (deg), the other Gmsh
-  /// algorithm (HXT for Delaunay and back) is tried too and kept if better. 0: never.
-  double min_dihedral_goal = 12;
+  /// algorithm (HXT for Delaunay and back) is tried too and kept if better. 0 (default):
+  /// never (HXT is not byte-deterministic).
+  double min_dihedral_goal = 0;
   /// The halo is refused (AlgorithmError, nothing written) when the best candidate's
   /// minimum dihedral angle is below this (deg). 0: accept any valid mesh.
   double min_dihedral = 12;
+  /// The tet optimiser (remesh/optimize.h) on each Gmsh (or CGAL) mesh; optimize.target_deg
+  /// <= 0: off. Bounded by optimize_seconds (child process).
+  OptimizeOptions optimize;
+  double optimize_seconds = 120;
 };
 
 /// One mesh tried for the halo.
@@ -33,6 +39,8 @@ struct RemeshCandidate {
   long tets = 0;
   double min_dihedral = 0, seconds = 0;
   std::string note;  ///< why it failed, if it did
+  bool optimized = false;
+  OptimizeReport optimizer;  ///< if optimized
 };
 
 /// What happened, for quality.json.
@@ -43,7 +51,7 @@ struct RemeshReport {
   long gmsh_tets = 0, halo_tets = 0, halo_points = 0;
   std::string method;                  ///< the candidate kept (and why)
   std::vector<RemeshCandidate> candidates;
-  double seconds_gmsh = 0, seconds_cgal = 0, seconds_total = 0;
+  double seconds_gmsh = 0, seconds_cgal = 0, seconds_optimize = 0, seconds_total = 0;
   long outer_points = 0, heart_points = 0, outer_tets = 0, heart_tets = 0;
 };
 

@@ -29,8 +29,8 @@ void verb_remesh(CLI::App& app) {
   sub->add_option("--halo", a->halo, "halo.json written by `ecgtwin halo`")->required();
   sub->add_option("--heart", a->heart, "Moved heart (ecgtwin transform of the halo folder's heart.vtu)")->required();
   sub->add_option("--json", a->quality, "Write the quality report to this JSON file (without a file: print it on stdout)")->expected(0, 1);
-  sub->add_option("--iterations", a->options.iterations, "CGAL remeshing iterations; 0: Gmsh only (default 3)");
-  sub->add_option("--min-dihedral-goal", a->options.min_dihedral_goal, "Below this minimum dihedral angle (deg) the other Gmsh algorithm is tried too; 0: never (default 12)");
+  sub->add_option("--iterations", a->options.iterations, "CGAL tetrahedral_isotropic_remeshing iterations before the optimiser; 0: none (default 0)");
+  sub->add_option("--min-dihedral-goal", a->options.min_dihedral_goal, "Below this minimum dihedral angle (deg) after the optimiser, the other Gmsh algorithm (+ optimiser) is tried too; 0: never (default 0; HXT is not byte-deterministic)");
   sub->add_option("--min-dihedral", a->options.min_dihedral, "Refuse (exit 1, nothing written) when the best halo mesh's minimum dihedral angle is below this (deg); 0: accept any valid mesh (default 12)");
   sub->add_option("--algorithm", a->algorithm, "Gmsh 3D algorithm: delaunay (default) or hxt")->check(CLI::IsMember({"delaunay", "hxt"}));
   sub->add_option("--clearance", a->options.clearance, "Minimum heart-to-halo-boundary distance, mm (default: halo.json's)");
@@ -38,6 +38,10 @@ void verb_remesh(CLI::App& app) {
   sub->add_option("--heart-rings", a->options.heart_rings, "CGAL pass: heart cells within this many vertex rings of the heart surface are loaded; 0: the whole heart (default 0)");
   sub->add_option("--gmsh-seconds", a->options.fill.seconds, "Time bound of the Gmsh run, s (default 60)");
   sub->add_option("--cgal-seconds", a->options.cgal_seconds, "Time bound of the CGAL run, s (default 120)");
+  sub->add_option("--optimize-target", a->options.optimize.target_deg, "Tet optimiser (flips, smoothing, insertion; boundary frozen): works on the tets below this minimum dihedral angle, deg; 0: off (default 15)");
+  sub->add_option("--optimize-passes", a->options.optimize.max_passes, "Tet optimiser: at most this many passes (default 12)");
+  sub->add_flag("!--no-insert", a->options.optimize.insert, "Tet optimiser: no point insertion (flips and smoothing only)");
+  sub->add_option("--optimize-seconds", a->options.optimize_seconds, "Time bound of each optimiser run, s (default 120)");
   sub->add_option("--gmsh-set", a->gmsh_set, "Set a Gmsh option before meshing, NAME=VALUE (repeatable), e.g. Mesh.OptimizeNetgen=1");
   add_tags(sub, *c);
   add_output(sub, *c, "Output assembled model (.vtu, .elem/.pts (+.lon), .vtk, .msh, .mesh)");

@@ -5,3 +5,4 @@
 ecgtwin_add_gtest(test_remesh SOURCES remesh_test.cpp LIBS ecgtwin::remesh)
 ecgtwin_add_python_test(NAME remesh_pipeline SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/pipeline_test.py")
 ecgtwin_add_python_test(NAME remesh_robustness SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/robustness_test.py")
+ecgtwin_add_gtest(test_optimize SOURCES optimize_test.cpp LIBS ecgtwin::remesh TBB::tbb)

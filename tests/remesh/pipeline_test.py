@@ -24,14 +24,14 @@ run("axes", "h/heart.vtu", "-o", "axes.json", "-q")
 run("transform", "h/heart.vtu", "--axes", "axes.json", "--translate", "rl=5", "--rotate", "ab=8", "--scale", "1.04",
     "--halo", "h/halo.json", "--clearance", "5", "-o", "hv.vtu", "-q")
 run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "v1.vtu", "--json", "q.json", "--threads", "1", "-q")
-# Byte identity at 1 and 2 threads on the Delaunay + CGAL path. The default may end on Gmsh's
-# HXT (tried when Delaunay + CGAL stay below the 12 deg goal), and HXT is not byte-
-# deterministic from run to run (seen in a clean-root run): that path is not claimed.
-DET = ["--algorithm", "delaunay", "--min-dihedral-goal", "0", "--min-dihedral", "0"]
-run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "d1.vtu", *DET, "--threads", "1", "-q")
-run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "d2.vtu", *DET, "--threads", "2", "-q")
-assert open("d1.vtu", "rb").read() == open("d2.vtu", "rb").read(), "output differs between 1 and 2 threads"
+# Byte identity at 1 and 2 threads on the default path (Gmsh Delaunay + the optimiser; the
+# HXT fallback, not byte-deterministic, is off by default).
+run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "d2.vtu", "--json", "q2.json", "--threads", "2", "-q")
+assert open("v1.vtu", "rb").read() == open("d2.vtu", "rb").read(), "output differs between 1 and 2 threads"
 q = json.load(open("q.json"))
+assert q["method"] == "gmsh delaunay + optimize", q["method"]
+opt = [c for c in q["candidates"] if c["name"] == q["method"]][0]["optimizer"]
+assert opt["min_dihedral_after_deg"] >= opt["min_dihedral_before_deg"] and opt["passes"] >= 1, opt
 assert q["units"]["length"] == "mm"
 n, dmin = check_variant("h/outer.vtu", "hv.vtu", "v1.vtu")
 assert n == q["halo"]["tets"] and abs(dmin - q["halo"]["min_dihedral_deg"]) < 1e-9, (n, dmin, q["halo"])

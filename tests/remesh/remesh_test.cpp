@@ -235,12 +235,10 @@ TEST(Remesh, IsDeterministic) {
   const Chain& c = chain();
   const TetMesh heart = moved_heart(c.dir.heart, {-4, 1, 2}, -5);
   RemeshReport r1, r2;
-  // The Delaunay path (HXT, the fallback, is not proven byte-deterministic: docs/remesh.md).
-  RemeshOptions o;
-  o.min_dihedral_goal = 0, o.min_dihedral = 0;
-  const TetMesh a = remesh_variant(c.dir, heart, c.table, o, r1);
-  const TetMesh b = remesh_variant(c.dir, heart, c.table, o, r2);
-  EXPECT_EQ(r1.method, "gmsh delaunay");
+  // The default path: Gmsh Delaunay + the optimiser (no HXT, which is not byte-deterministic).
+  const TetMesh a = remesh_variant(c.dir, heart, c.table, {}, r1);
+  const TetMesh b = remesh_variant(c.dir, heart, c.table, {}, r2);
+  EXPECT_EQ(r1.method, "gmsh delaunay + optimize");
   EXPECT_TRUE(same_bits(a.V, b.V));
   EXPECT_TRUE(a.T == b.T);
 }

@@ -81,51 +81,18 @@ Csr node_tets(const Tets& T, const TetMetrics& m, long nv) {
   return c;
 }
 
-/// Unique neighbours of every node through active tets (two parallel passes: count, fill;
-/// duplicates dropped with a per-thread stamp array, row order = first appearance).
-Csr node_neighbours(const Tets& T, const Csr& nt, long nv) {
-  Csr c;
-  c.start.assign(nv + 1, 0);
-  struct Buf {
-    std::vector<int> row, stamp;
-  };
-  auto collect = [&](long i, Buf& b) {
-    if (b.stamp.empty()) b.stamp.assign(nv, -1);
-    b.row.clear();
-    for (long e = nt.start[i]; e < nt.start[i + 1]; ++e) {
-      const int t = nt.items[e] >> 2;
-      for (int k = 0; k < 4; ++k) {
-        const int v = T(t, k);
-        if (v != i && b.stamp[v] != int(i)) b.stamp[v] = int(i), b.row.push_back(v);
-      }
-    }
-  };
-  tbb::enumerable_thread_specific<Buf> buf;
-  tbb::parallel_for(tbb::blocked_range<long>(0, nv), [&](const tbb::blocked_range<long>& r) {
-    auto& b = buf.local();
-    for (long i = r.begin(); i < r.end(); ++i) collect(i, b), c.start[i + 1] = long(b.row.size());
-  });
-  for (long i = 0; i < nv; ++i) c.start[i + 1] += c.start[i];
-  c.items = BigArray<int>(std::size_t(c.start[nv]));
-  for (auto& b : buf) std::fill(b.stamp.begin(), b.stamp.end(), -1);
-  tbb::parallel_for(tbb::blocked_range<long>(0, nv), [&](const tbb::blocked_range<long>& r) {
-    auto& b = buf.local();
-    for (long i = r.begin(); i < r.end(); ++i)
-      collect(i, b), std::copy(b.row.begin(), b.row.end(), &c.items[std::size_t(c.start[i])]);
-  });
-  return c;
-}
-
 /// Per tet, the Gram matrix K = EᵀME of its edges E = [x1−x0, x2−x0, x3−x0] in the metric
 /// (k11, k12, k13, k22, k23, k33): every metric product a local update needs is a sum of
-/// these, so the updates read no coordinates.
-struct TetGram {
-  std::array<double, 6> k; ///< k11, k12, k13, k22, k23, k33
-  std::array<float, 4> height; ///< metric distance of each vertex to its opposite face's plane, ms
+/// these, so the updates read no coordinates. The face heights used for pruning are kept
+/// in their own array (16 bytes a tet), so a pruned visit does not read K.
+struct TetGrams {
+  BigArray<std::array<double, 6>> k;  ///< k11, k12, k13, k22, k23, k33
+  BigArray<std::array<float, 4>> height; ///< metric distance of each vertex to its opposite face's plane, ms
+  explicit TetGrams(std::size_t n) : k(n), height(n) {}
 };
 
-BigArray<TetGram> tet_grams(const Points& V, const Tets& T, const TetMetrics& m) {
-  BigArray<TetGram> K(std::size_t(T.rows()));
+TetGrams tet_grams(const Points& V, const Tets& T, const TetMetrics& m) {
+  TetGrams K(std::size_t(T.rows()));
   tbb::parallel_for(tbb::blocked_range<long>(0, T.rows()), [&](const tbb::blocked_range<long>& r) {
     for (long t = r.begin(); t < r.end(); ++t) {
       Eigen::Matrix3d M;
@@ -133,7 +100,7 @@ BigArray<TetGram> tet_grams(const Points& V, const Tets& T, const TetMetrics& m)
       Eigen::Matrix3d E;
       for (int k = 0; k < 3; ++k) E.col(k) = (V.row(T(t, k + 1)) - V.row(T(t, 0))).transpose();
       const Eigen::Matrix3d G = E.transpose() * M * E;
-      K[t].k = {G(0, 0), G(0, 1), G(0, 2), G(1, 1), G(1, 2), G(2, 2)};
+      K.k[t] = {G(0, 0), G(0, 1), G(0, 2), G(1, 1), G(1, 2), G(2, 2)};
       // Lower bounds for pruning: shrunk a little so that float rounding never prunes a
       // face that could still lower a value.
       // Squared metric height of vertex l above its face: 1 / |∇λ_l|²_D, with
@@ -141,7 +108,7 @@ BigArray<TetGram> tet_grams(const Points& V, const Tets& T, const TetMetrics& m)
       const Eigen::Matrix3d Gi = G.inverse();
       const double g2[4] = {Gi.sum(), Gi(0, 0), Gi(1, 1), Gi(2, 2)};
       for (int l = 0; l < 4; ++l)
-        K[t].height[l] = g2[l] > 0 && std::isfinite(g2[l]) ? float(0.999 / std::sqrt(g2[l])) : 0.f;
+        K.height[t][l] = g2[l] > 0 && std::isfinite(g2[l]) ? float(0.999 / std::sqrt(g2[l])) : 0.f;
     }
   });
   return K;
@@ -189,7 +156,6 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
   const std::clock_t c0 = std::clock();
   const auto w0 = std::chrono::steady_clock::now();
   const Csr nt = node_tets(T, metrics, nv);
-  const Csr nb = node_neighbours(T, nt, nv);
   const auto K = tet_grams(V, T, metrics);
 
   Eigen::VectorXd u = initial;
@@ -240,10 +206,13 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
     // Active list: the neighbours of released nodes (a set, so independent of scheduling).
     std::vector<int> active = gather(long(released.size()), [&](long k, std::vector<int>& out) {
       const int c = released[k];
-      for (long e = nb.start[c]; e < nb.start[c + 1]; ++e) {
-        auto& m = marked[nb.items[e]]; // plain load first: most neighbours are already marked
-        if (m.load(std::memory_order_relaxed) == 0 && m.exchange(1, std::memory_order_relaxed) == 0)
-          out.push_back(nb.items[e]);
+      for (long e = nt.start[c]; e < nt.start[c + 1]; ++e) {
+        const int* tv = &T(nt.items[e] >> 2, 0);
+        for (int k = 0; k < 4; ++k) {
+          auto& m = marked[tv[k]]; // plain load first: most neighbours are already marked
+          if (tv[k] != c && m.load(std::memory_order_relaxed) == 0 && m.exchange(1, std::memory_order_relaxed) == 0)
+            out.push_back(tv[k]);
+        }
       }
     });
     next.resize(active.size());
@@ -266,8 +235,8 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
           const int* o3 = others[l];
           const double Tf[3] = {u[tv[o3[0]]], u[tv[o3[1]]], u[tv[o3[2]]]};
           const double lower = std::min(std::min(Tf[0], Tf[1]), Tf[2]);
-          if (lower + K[t].height[l] >= best) continue;
-          const eikonal_detail::LocalGram lg = eikonal_detail::local_gram(K[t].k, l);
+          if (lower + K.height[t][l] >= best) continue;
+          const eikonal_detail::LocalGram lg = eikonal_detail::local_gram(K.k[t], l);
           LocalMin c = eikonal_detail::tet_update(lg, Tf[0], Tf[1], Tf[2]);
           if (!factored) {
             best = std::min(best, c.t);
@@ -276,7 +245,7 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
           if (!(c.t < kInf)) continue;
           const int f[3] = {tv[o3[0]], tv[o3[1]], tv[o3[2]]};
           const double x[3] = {V(i, 0), V(i, 1), V(i, 2)};
-          const int cs = factor_correct(c, best, K[t].k, lg, &metrics(t, 0), x, f, Tf, fctx);
+          const int cs = factor_correct(c, best, K.k[t], lg, &metrics(t, 0), x, f, Tf, fctx);
           if (c.t < best) best = c.t, best_src = cs;
         }
         next[k] = best;

@@ -28,11 +28,12 @@ inline LocalMin edge_interior(double Tj, double Tk, double Pjj, double Pjk, doub
   LocalMin r;
   const double G = Pjj - 2 * Pjk + Pkk, g = Pjk - Pkk, dT = Tj - Tk;
   if (!(G > 0)) return r;
-  const double s = 1 - dT * dT / G;
+  const double iG = 1 / G;
+  const double s = 1 - dT * dT * iG;
   if (!(s > 0)) return r;
-  const double h = std::max(Pkk - g * g / G, 0.0);
+  const double h = std::max(Pkk - g * g * iG, 0.0);
   const double n = std::sqrt(h / s);
-  const double mu = (-g - n * dT) / G;
+  const double mu = (-g - n * dT) * iG;
   if (mu > 0 && mu < 1) r.t = Tk + mu * dT + n, r.w[0] = mu, r.w[1] = 1 - mu, r.dist = n;
   return r;
 }

@@ -5,7 +5,7 @@ boundary.vtp, on outer points) and the moved heart's surface of one variant, mes
     .smesh with one hole point per heart component; -Y keeps the boundary triangles):
     by default `-pY`, `-pYq` and `-pYq1.4/12`;
   - Gmsh alone through `ecgtwin remesh --iterations 0 --min-dihedral 0 --min-dihedral-goal 0
-    --algorithm delaunay|hxt`;
+    --algorithm delaunay|hxt` (and `--optimize-target 0` when the binary has the optimiser);
   - ecgtwin's default `remesh` (plus `--min-dihedral 0`, which only stops the refusal below
     12 deg so that its mesh is measured; the meshing is the default's).
 Prints one JSON line per tool: wall/CPU s and peak MiB (/usr/bin/time), tets, min dihedral
@@ -127,6 +127,8 @@ for k, sw in enumerate(s.strip() for s in a.tetgen.split(",") if s.strip()):
     emit(rec), rows.append(rec)
 
 gm = ["--iterations", "0", "--min-dihedral", "0", "--min-dihedral-goal", "0"]
+if "--optimize-target" in timed([EXE, "remesh", "--help"])["stdout"]:
+    gm += ["--optimize-target", "0"]  # the tet optimiser (remesh/optimize.h) off: Gmsh alone
 for name, extra in (("gmsh delaunay alone", gm + ["--algorithm", "delaunay"]), ("gmsh hxt alone", gm + ["--algorithm", "hxt"]),
                     ("ecgtwin default", ["--min-dihedral", "0", *shlex.split(a.ecgtwin_args)])):
     r = timed([EXE, "remesh", "--halo", f"{H}/halo.json", "--heart", "hv.vtu", "-o", "c.vtu", "--json", "c.json", "-q", *extra],

@@ -43,6 +43,18 @@ def bands(points, t, exact, x0, h):
     return out
 
 
+def ratios(ours, fim):
+    """ecgtwin (factored) / fim-python in the same run: wall times and band maxima."""
+    r = {"setup_wall": ours["setup_wall"] / fim["setup_s"], "solve_wall": ours["solve_wall"] / fim["solve_s"],
+         "total_wall": (ours["setup_wall"] + ours["solve_wall"]) / (fim["setup_s"] + fim["solve_s"])}
+    if "solve_cpu_s" in fim:
+        r["total_cpu"] = (ours["setup_cpu"] + ours["solve_cpu"]) / (fim["setup_cpu_s"] + fim["solve_cpu_s"])
+    for b_ours, b_fim in zip(ours["bands"], fim["bands"]):
+        if b_fim.get("count"):
+            r[f"max_rel_{b_fim['lo']}-{b_fim['hi']}"] = b_ours["max_rel"] / b_fim["max_rel"]
+    return r
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--block", required=True, help="the eikonal_block benchmark executable")
@@ -81,16 +93,20 @@ def main():
             ball[np.argmin(np.linalg.norm(d, axis=1))] = True
             entry = {"n": n, "nodes": len(pts), "tets": len(tets), "ecgtwin": ours, "ecgtwin_plain": ours_plain}
             if len(pts) <= a.skip_fim_above:
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 solver = create_fim_solver(pts, tets, np.broadcast_to(D, (len(tets), 3, 3)).astype(np.float32),
                                            precision=np.float32, device="cpu", use_active_list=True)
-                t1 = time.perf_counter()
+                t1, c1 = time.perf_counter(), time.process_time()
                 t = np.asarray(solver.comp_fim(np.nonzero(ball)[0], exact[ball].astype(np.float32)), dtype=np.float64)
-                t2 = time.perf_counter()
-                entry["fim_python"] = {"setup_s": t1 - t0, "solve_s": t2 - t1, "bands": bands(pts, t, exact, x0, h)}
+                t2, c2 = time.perf_counter(), time.process_time()
+                # process_time: CPU of every thread of this process (fim-python's OpenMP threads too).
+                entry["fim_python"] = {"setup_s": t1 - t0, "solve_s": t2 - t1, "setup_cpu_s": c1 - c0,
+                                       "solve_cpu_s": c2 - c1, "bands": bands(pts, t, exact, x0, h)}
+                entry["ratios_ecgtwin_over_fim"] = ratios(ours, entry["fim_python"])
             results.append(entry)
             print(json.dumps(entry), file=sys.stderr, flush=True)  # each size as soon as it is done
-    print(json.dumps({"units": {"time": "ms", "wall": "s", "bands": "edge lengths", "length": "mm"},
+    print(json.dumps({"units": {"time": "ms", "wall": "s", "setup_s": "s", "solve_s": "s", "setup_cpu_s": "s",
+                                "solve_cpu_s": "s", "bands": "edge lengths", "length": "mm", "ratios": "1"},
                       "problem": "point source, fibres along (1,2,3)/|.|, sheet from (-2,1,0.5), 0.6/0.4/0.2 m/s, "
                                  "20 mm block, x0 at the centre, exact times within ball_edges of x0",
                       "threads": a.threads, "ball_edges": a.ball, "runs": results}, indent=1))

@@ -19,7 +19,7 @@
 namespace ecgtwin {
 
 struct OptimizeOptions {
-  double target_deg = 15;  ///< tets whose minimum dihedral angle is below this are worked on
+  double target_deg = 18;  ///< tets whose minimum dihedral angle is below this are worked on
   int max_passes = 12;     ///< passes over the bad tets (each: flips, smoothing, insertion)
   double seconds = 0;      ///< > 0: stop starting new passes after this (makes the result
                            ///< depend on the machine's speed; the remesh verb uses 0)

@@ -125,7 +125,7 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
   RegionMesh best = g;
   double best_min = r.gmsh.min_dihedral;
   r.method = r.candidates.back().name;
-  if (o.iterations > 0 && best_min < o.min_dihedral_goal) {
+  if (o.iterations > 0) {
     t = std::chrono::steady_clock::now();
     ImproveOptions io;
     io.iterations = o.iterations, io.seconds = o.cgal_seconds;

@@ -14,7 +14,9 @@ namespace ecgtwin {
 
 struct RemeshOptions {
   FillOptions fill;            ///< initial tetrahedralisation (Gmsh)
-  int iterations = 0;          ///< CGAL passes; 0 (default): no CGAL pass (docs/remesh.md: slower, and worse)
+  /// CGAL tetrahedral_isotropic_remeshing iterations on the Gmsh mesh, before the optimiser
+  /// (kept if it does not lower the minimum angle); 0 (default): no CGAL pass (docs/remesh.md).
+  int iterations = 0;
   double cgal_seconds = 120;   ///< bound of the CGAL run
   /// Cells loaded around the halo in the CGAL pass (subdomain 0): the outer part's cells
   /// within this many vertex rings of the halo boundary, and the heart's (<= 0: all of it).

@@ -13,7 +13,7 @@ namespace ecgtwin {
 struct FillOptions {
   int algorithm = 1;       ///< Gmsh Mesh.Algorithm3D: 1 Delaunay (default), 10 HXT, 4 Frontal
   bool optimize = true;    ///< Gmsh's tet optimiser (Mesh.Optimize)
-  double seconds = 60;     ///< wall-clock bound of the Gmsh run (in a child process)
+  double seconds = 600;    ///< wall-clock bound of the Gmsh run (in a child process); paper resolution needs ~120 s under load
   /// Further Gmsh options set before meshing (name, value), e.g. {"Mesh.OptimizeNetgen", 1}.
   std::vector<std::pair<std::string, double>> set;
 };

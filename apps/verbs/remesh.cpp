@@ -36,7 +36,7 @@ void verb_remesh(CLI::App& app) {
   sub->add_option("--clearance", a->options.clearance, "Minimum heart-to-halo-boundary distance, mm (default: halo.json's)");
   sub->add_option("--outer-rings", a->options.outer_rings, "CGAL pass: outer cells within this many vertex rings of the halo boundary are loaded around the halo (default 2, at least 1)");
   sub->add_option("--heart-rings", a->options.heart_rings, "CGAL pass: heart cells within this many vertex rings of the heart surface are loaded; 0: the whole heart (default 0)");
-  sub->add_option("--gmsh-seconds", a->options.fill.seconds, "Time bound of the Gmsh run, s (default 60)");
+  sub->add_option("--gmsh-seconds", a->options.fill.seconds, "Time bound of the Gmsh run, s (default 600)");
   sub->add_option("--cgal-seconds", a->options.cgal_seconds, "Time bound of the CGAL run, s (default 120)");
   sub->add_option("--optimize-target", a->options.optimize.target_deg, "Tet optimiser (flips, smoothing, insertion; boundary frozen): works on the tets below this minimum dihedral angle, deg; 0: off (default 18)");
   sub->add_option("--optimize-passes", a->options.optimize.max_passes, "Tet optimiser: at most this many passes (default 12)");

@@ -7,6 +7,7 @@
 #include "forward/leadfield.h"
 #include "geometry/make_block.h"
 #include "sphere_dipole.h"
+#include "sphere_fixture.h"
 
 #include <gtest/gtest.h>
 #include <iostream>
@@ -36,14 +37,9 @@ double shells_error(int n) {
   const GroundedCholesky solver(K, surf[0]);
   Eigen::Vector3d where;
   const Eigen::VectorXd phi = solver.solve(ball_dipole_rhs(m, r0, 8.0, p, where));
-  Eigen::VectorXd a(surf.size()), h(surf.size());
-  for (size_t i = 0; i < surf.size(); ++i) {
-    a[i] = shells_dipole_potential(m.V.row(surf[i]).transpose(), where, p, radii, sigmas);
-    h[i] = phi[surf[i]];
-  }
-  a.array() -= a.mean();
-  h.array() -= h.mean();
-  return (h - a).norm() / a.norm();
+  return surface_error(m, surf, phi, [&](const Eigen::Vector3d& x) {
+    return shells_dipole_potential(x, where, p, radii, sigmas);
+  });
 }
 
 } // namespace

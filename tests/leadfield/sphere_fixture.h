@@ -1,5 +1,6 @@
 #pragma once
-// Small helpers shared by the sphere verifications (sphere_dipole_test, amg_solver_test):
+// Small helpers shared by the sphere verifications (sphere_dipole_test, amg_solver_test,
+// concentric_shells_test):
 // the nodes on the surface of a ball of radius R centred at the origin, and a constant
 // isotropic conductivity.
 #include "forward/stiffness.h"
@@ -24,17 +25,27 @@ inline ecgtwin::Tensors isotropic(const ecgtwin::TetMesh& m, double s) {
   return S;
 }
 
-/// Relative L2 error of the FEM potential phi on the surface nodes against the analytic
-/// potential of the dipole p at `where` (sphere_dipole_potential), both sides mean-free.
-inline double sphere_surface_error(const ecgtwin::TetMesh& m, const std::vector<int>& surf,
-                                   const Eigen::VectorXd& phi, const Eigen::Vector3d& where,
-                                   const Eigen::Vector3d& p, double R, double sigma) {
+/// Relative L2 error of the FEM potential phi on the surface nodes against an analytic
+/// potential (a function of the node position), both sides mean-free.
+template <class Analytic>
+double surface_error(const ecgtwin::TetMesh& m, const std::vector<int>& surf, const Eigen::VectorXd& phi,
+                     const Analytic& analytic) {
   Eigen::VectorXd a(surf.size()), h(surf.size());
   for (size_t i = 0; i < surf.size(); ++i) {
-    a[i] = sphere_dipole_potential(m.V.row(surf[i]).transpose(), where, p, R, sigma);
+    a[i] = analytic(Eigen::Vector3d(m.V.row(surf[i]).transpose()));
     h[i] = phi[surf[i]];
   }
   a.array() -= a.mean();
   h.array() -= h.mean();
   return (h - a).norm() / a.norm();
+}
+
+/// surface_error against the dipole p at `where` in a homogeneous sphere
+/// (sphere_dipole_potential).
+inline double sphere_surface_error(const ecgtwin::TetMesh& m, const std::vector<int>& surf,
+                                   const Eigen::VectorXd& phi, const Eigen::Vector3d& where,
+                                   const Eigen::Vector3d& p, double R, double sigma) {
+  return surface_error(m, surf, phi, [&](const Eigen::Vector3d& x) {
+    return sphere_dipole_potential(x, where, p, R, sigma);
+  });
 }

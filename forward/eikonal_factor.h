@@ -64,7 +64,7 @@ struct FactorContext {
 /// (the Hessian of a norm is ≤ M/|y|; d the tet's diameter), taken 4 times larger, the
 /// lengths in the tet's metric; and when p* is a vertex (the correction is 0). Square
 /// roots are taken only where a comparison cannot be made on squares.
-inline int factor_correct(LocalMin& c, double best, const std::array<double, 6>& K, const LocalGram& lg,
+inline int factor_correct(LocalMin& c, double best, const TetGram& K, const LocalGram& lg,
                           const double* mt, const double* x, const int* f, const double* Tf,
                           const FactorContext& fc) {
   int cand[3], nc = 0, heavy = 0, npos = 0;
@@ -84,8 +84,8 @@ inline int factor_correct(LocalMin& c, double best, const std::array<double, 6>&
   // on squares: A = δ·rmin − 2·D2 >= δ·d.
   const double delta = c.t - best;
   if (delta > 0) {
-    const double d2 = std::max({K[0], K[3], K[5], K[0] - 2 * K[1] + K[3], K[0] - 2 * K[2] + K[5],
-                                K[3] - 2 * K[4] + K[5]});
+    const double k0 = K[0], k1 = K[1], k2 = K[2], k3 = K[3], k4 = K[4], k5 = K[5];
+    const double d2 = std::max({k0, k3, k5, k0 - 2 * k1 + k3, k0 - 2 * k2 + k5, k3 - 2 * k4 + k5});
     if (rmin * rmin > 4 * d2) {
       const double D2 = std::max(c.w[0] * lg.Paa + c.w[1] * lg.Pbb + c.w[2] * lg.Pcc - c.dist * c.dist, 0.0);
       const double A = delta * rmin - 2 * D2;

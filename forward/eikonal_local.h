@@ -44,13 +44,19 @@ struct LocalGram {
   double Paa, Pbb, Pcc, Pab, Pac, Pbc;
 };
 
+/// A tet's edge Gram matrix K = EᵀME of e_k = x_k − x_0 in the metric (k11, k12, k13, k22,
+/// k23, k33), ms². Double: float storage (tried) breaks the scheme's one-sided error (the
+/// point-source test's T >= exact) at the 4e-8 level.
+using TetGram = std::array<double, 6>;
+
 template <int L>
-inline LocalGram local_gram_l(const std::array<double, 6>& K) {
+inline LocalGram local_gram_l(const TetGram& K) {
   // g4[i][j] = e_iᵀ M e_j with e_0 = 0, e_k = x_k − x_0; constant-folded for fixed L.
+  const double k0 = K[0], k1 = K[1], k2 = K[2], k3 = K[3], k4 = K[4], k5 = K[5];
   const double g4[4][4] = {{0, 0, 0, 0},
-                           {0, K[0], K[1], K[2]},
-                           {0, K[1], K[3], K[4]},
-                           {0, K[2], K[4], K[5]}};
+                           {0, k0, k1, k2},
+                           {0, k1, k3, k4},
+                           {0, k2, k4, k5}};
   constexpr int a = L == 0 ? 1 : 0, b = L <= 1 ? 2 : 1, c = L <= 2 ? 3 : 2;
   auto P = [&](int j, int k) { return g4[L][L] - g4[L][k] - g4[j][L] + g4[j][k]; };
   return {P(a, a), P(b, b), P(c, c), P(a, b), P(a, c), P(b, c)};
@@ -58,7 +64,7 @@ inline LocalGram local_gram_l(const std::array<double, 6>& K) {
 
 /// P(j, k) for local vertex l from the tet's edge Gram matrix K = (k11, k12, k13, k22,
 /// k23, k33) of e_k = x_k − x_0.
-inline LocalGram local_gram(const std::array<double, 6>& K, int l) {
+inline LocalGram local_gram(const TetGram& K, int l) {
   switch (l) {
   case 0: return local_gram_l<0>(K);
   case 1: return local_gram_l<1>(K);

@@ -5,6 +5,7 @@
 #include "forward/ecg_simulation.h"
 #include "geometry/errors.h"
 #include "geometry/make_block.h"
+#include "ball_fixture.h"
 
 #include <gtest/gtest.h>
 
@@ -12,17 +13,7 @@ using namespace ecgtwin;
 
 namespace {
 
-TetMesh heart_in_ball() {
-  TetMesh m = make_ball(8, 50.0);
-  m.fibre.resize(m.T.rows(), 3);
-  for (Eigen::Index t = 0; t < m.T.rows(); ++t) {
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (int a = 0; a < 4; ++a) c += m.V.row(m.T(t, a)).transpose() / 4;
-    m.tag[t] = c.norm() < 22 ? 1 : (c.z() > 25 ? 7 : 12); // myocardium, lungs, torso
-    m.fibre.row(t) = Eigen::RowVector3d(1, 1, 0.5).normalized();
-  }
-  return m;
-}
+TetMesh heart_in_ball() { return test::heart_in_ball(22, Eigen::RowVector3d(1, 1, 0.5), 25); }
 
 std::vector<ElectrodeSite> nine_sites() {
   const char* names[] = {"R", "L", "F", "V1", "V2", "V3", "V4", "V5", "V6"};

@@ -3,6 +3,7 @@
 #include "forward/leadfield.h"
 #include "geometry/errors.h"
 #include "geometry/make_block.h"
+#include "ball_fixture.h"
 
 #include <cstdio>
 #include <fstream>
@@ -12,17 +13,7 @@ using namespace ecgtwin;
 
 namespace {
 
-TetMesh heart_in_ball() {
-  TetMesh m = make_ball(8, 50.0);
-  m.fibre.resize(m.T.rows(), 3);
-  for (Eigen::Index t = 0; t < m.T.rows(); ++t) {
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (int a = 0; a < 4; ++a) c += m.V.row(m.T(t, a)).transpose() / 4;
-    m.tag[t] = c.norm() < 20 ? 1 : 12; // myocardium inside torso
-    m.fibre.row(t) = Eigen::RowVector3d(1, 1, 0).normalized();
-  }
-  return m;
-}
+TetMesh heart_in_ball() { return test::heart_in_ball(20, Eigen::RowVector3d(1, 1, 0)); }
 
 std::vector<ElectrodeSite> sites_on(const TetMesh& m) {
   std::vector<ElectrodeSite> s;

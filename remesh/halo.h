@@ -76,6 +76,7 @@ struct HaloDir {
   HaloSphere ball;
   double clearance = 0, boundary_edge = 0;
   int halo_tag = 0;
+  std::string reference;           ///< the reference halo mesh file (remesh/morph.h), "" if none
 };
 /// Reads halo.json and the files it names (relative to its folder); checks that the
 /// boundary's points are outer points bit for bit. FormatError naming the file and key.

@@ -100,6 +100,7 @@ HaloDir read_halo_dir(const std::string& path) {
   for (long f = 0; f < d.boundary.F.rows(); ++f)
     for (int k = 0; k < 3; ++k) d.boundary_triangles(f, k) = d.boundary_points(d.boundary.F(f, k));
   d.boundary_edge = j["boundary"].value("mean_edge", 0.0);
+  if (j["files"].contains("reference")) d.reference = file("reference");
   return d;
 }
 

@@ -4,6 +4,7 @@
 #include "geometry/errors.h"
 
 #include <chrono>
+#include <cstring>
 
 namespace ecgtwin {
 
@@ -60,42 +61,64 @@ Vectors merge_vectors(const Vectors& a, long na, const Vectors& b, long nb) {
   if (b.rows() == nb) v.bottomRows(nb) = b;
   return v;
 }
-} // namespace
 
-TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable& table,
-                       const RemeshOptions& o, RemeshReport& r) {
-  const auto t0 = std::chrono::steady_clock::now();
-  if (heart.T.rows() != halo.heart.T.rows() || heart.V.rows() != halo.heart.V.rows() || heart.T != halo.heart.T)
-    throw UsageError("remesh: the moved heart does not have the connectivity of the halo's heart.vtu (" +
-                     std::to_string(heart.V.rows()) + " points, " + std::to_string(heart.T.rows()) + " tets vs " +
-                     std::to_string(halo.heart.V.rows()) + ", " + std::to_string(halo.heart.T.rows()) + ")");
-  const Tris hF = heart_surface(heart, table);
-  r.minimum_clearance = o.clearance >= 0 ? o.clearance : halo.clearance;
-  {
-    const ObstacleTree tree(halo.boundary, TagTable{});
-    r.clearance = inside_clearance(tree, heart.V, hF);
-  }
-  require_clearance(r.clearance, r.minimum_clearance, "remesh");
-  // Boundary points: the halo boundary's (outer ids), then the heart surface's (heart ids).
-  const long ns = halo.boundary_points.size();
-  std::vector<int> heart_local(size_t(heart.V.rows()), -1);
-  std::vector<int> hpts;
-  for (long f = 0; f < hF.rows(); ++f)
+// The boundary of the halo region in local ids: the halo boundary's points (outer ids), then
+// the heart surface's (heart ids, ascending).
+struct Frame {
+  long ns = 0, nh = 0, nb = 0;
+  std::vector<int> hpts, heart_local, outer_local;
+  Tris hF, SF, HF, boundary;
+  Points P;
+};
+
+Frame make_frame(const HaloDir& halo, const TetMesh& heart, const TagTable& table) {
+  Frame f;
+  f.hF = heart_surface(heart, table);
+  f.ns = halo.boundary_points.size();
+  f.heart_local.assign(size_t(heart.V.rows()), -1);
+  for (long e = 0; e < f.hF.rows(); ++e)
     for (int k = 0; k < 3; ++k)
-      if (heart_local[size_t(hF(f, k))] < 0) heart_local[size_t(hF(f, k))] = 0, hpts.push_back(hF(f, k));
-  std::sort(hpts.begin(), hpts.end());
-  const long nh = long(hpts.size()), nb = ns + nh;
-  Points P(nb, 3);
-  std::vector<int> outer_local(size_t(halo.outer.V.rows()), -1);
-  for (long i = 0; i < ns; ++i) outer_local[size_t(halo.boundary_points(i))] = int(i), P.row(i) = halo.outer.V.row(halo.boundary_points(i));
-  for (long i = 0; i < nh; ++i) heart_local[size_t(hpts[size_t(i)])] = int(ns + i), P.row(ns + i) = heart.V.row(hpts[size_t(i)]);
-  Tris SF = halo.boundary.F, HF(hF.rows(), 3);
-  for (long f = 0; f < HF.rows(); ++f)
-    for (int k = 0; k < 3; ++k) HF(f, k) = heart_local[size_t(hF(f, k))];
-  Tris boundary(SF.rows() + HF.rows(), 3);
-  boundary << SF, HF;
-  // Gmsh; below the goal, CGAL on it; still below, the other Gmsh algorithm. The best
-  // minimum dihedral angle wins.
+      if (f.heart_local[size_t(f.hF(e, k))] < 0) f.heart_local[size_t(f.hF(e, k))] = 0, f.hpts.push_back(f.hF(e, k));
+  std::sort(f.hpts.begin(), f.hpts.end());
+  f.nh = long(f.hpts.size()), f.nb = f.ns + f.nh;
+  f.P.resize(f.nb, 3);
+  f.outer_local.assign(size_t(halo.outer.V.rows()), -1);
+  for (long i = 0; i < f.ns; ++i) f.outer_local[size_t(halo.boundary_points(i))] = int(i), f.P.row(i) = halo.outer.V.row(halo.boundary_points(i));
+  for (long i = 0; i < f.nh; ++i) f.heart_local[size_t(f.hpts[size_t(i)])] = int(f.ns + i), f.P.row(f.ns + i) = heart.V.row(f.hpts[size_t(i)]);
+  f.SF = halo.boundary.F;
+  f.HF.resize(f.hF.rows(), 3);
+  for (long e = 0; e < f.HF.rows(); ++e)
+    for (int k = 0; k < 3; ++k) f.HF(e, k) = f.heart_local[size_t(f.hF(e, k))];
+  f.boundary.resize(f.SF.rows() + f.HF.rows(), 3);
+  f.boundary << f.SF, f.HF;
+  return f;
+}
+
+// The reference of the halo folder, checked against this halo's boundary and unmoved heart
+// (FormatError naming the reference file).
+HaloReference load_reference(const HaloDir& halo, const Frame& f) {
+  HaloReference ref = read_reference(halo.reference);
+  const std::string& p = halo.reference;
+  if (ref.boundary_points.size() != f.ns || ref.boundary_points != halo.boundary_points)
+    throw FormatError(p, "the reference's " + std::to_string(ref.boundary_points.size()) + " halo boundary points are not the halo's " +
+                         std::to_string(f.ns) + " (a reference of another halo folder?)");
+  if (ref.heart_points.size() != f.nh || !std::equal(f.hpts.begin(), f.hpts.end(), ref.heart_points.data()))
+    throw FormatError(p, "the reference's " + std::to_string(ref.heart_points.size()) + " heart surface points are not the heart's " +
+                         std::to_string(f.nh) + " (a reference of another heart or tag table?)");
+  for (long i = 0; i < f.nb; ++i) {
+    const Eigen::RowVector3d want = i < f.ns ? Eigen::RowVector3d(f.P.row(i)) : Eigen::RowVector3d(halo.heart.V.row(f.hpts[size_t(i - f.ns)]));
+    if (std::memcmp(ref.mesh.V.row(i).data(), want.data(), 3 * sizeof(double)) != 0)
+      throw FormatError(p, "reference point " + std::to_string(i) + " is not the halo folder's " +
+                           (i < f.ns ? "boundary point" : "unmoved heart point") + " bit for bit");
+  }
+  return ref;
+}
+
+// The halo mesh within the frame's boundary: the morph and/or Gmsh (+ CGAL), each + the
+// optimiser; the best kept; AlgorithmError below the floor.
+RegionMesh mesh_halo(const HaloDir& halo, const TetMesh& heart, const RemeshOptions& o, const Frame& f, RemeshReport& r) {
+  const long nb = f.nb;
+  const Tris& boundary = f.boundary;
   auto alg_name = [](int a) { return std::string(a == 10 ? "hxt" : a == 1 ? "delaunay" : "algorithm " + std::to_string(a)); };
   auto t = std::chrono::steady_clock::now();
   // The optimiser on a candidate mesh (in place, with its name and minimum angle), kept if
@@ -117,7 +140,44 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
     r.seconds_optimize += since(t1);
     r.candidates.push_back(cand);
   };
-  RegionMesh g = fill_region(P, SF, {HF}, o.fill);
+  // The morph first (if asked for, or automatic with a reference): kept if it reaches the floor.
+  const bool morph = o.initial == InitialMesh::morph || (o.initial == InitialMesh::automatic && !halo.reference.empty());
+  std::string fallback;
+  if (morph) {
+    if (halo.reference.empty())
+      throw UsageError("remesh: --initial morph needs a halo folder with a reference mesh (ecgtwin halo without --no-reference): " + halo.json_path);
+    const HaloReference ref = load_reference(halo, f);
+    r.morphed = true;
+    MorphOptions mo = o.morph;
+    mo.optimize = o.optimize, mo.optimize_seconds = o.optimize_seconds;
+    RemeshCandidate cand = named("morph");
+    RegionMesh m;
+    try {
+      m = morph_halo(ref, f.P.bottomRows(f.nh), boundary, mo, r.morph);
+      r.gmsh = summarize_quality(tet_quality(m.V, m.T));  // the initial mesh's quality
+      cand.tets = m.T.rows(), cand.min_dihedral = r.gmsh.min_dihedral;
+    } catch (const AlgorithmError& e) {
+      cand.note = e.what();
+    }
+    r.seconds_morph = cand.seconds = since(t);
+    r.candidates.push_back(cand);
+    if (cand.note.empty()) {
+      double m_min = cand.min_dihedral;
+      std::string m_name = cand.name;
+      optimize(m, m_min, m_name);
+      if (m_min >= o.min_dihedral) {
+        r.method = m_name;
+        r.gmsh_tets = cand.tets;
+        return m;
+      }
+      fallback = "morph reached " + std::to_string(m_min) + " deg, below --min-dihedral";
+    } else {
+      fallback = "morph failed: " + cand.note;
+    }
+    if (o.initial == InitialMesh::morph) throw AlgorithmError("remesh: " + fallback + "; nothing written");
+    t = std::chrono::steady_clock::now();
+  }
+  RegionMesh g = fill_region(f.P, f.SF, {f.HF}, o.fill);
   r.seconds_gmsh = since(t);
   r.gmsh_tets = g.T.rows();
   r.gmsh = summarize_quality(tet_quality(g.V, g.T));
@@ -129,16 +189,16 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
     t = std::chrono::steady_clock::now();
     ImproveOptions io;
     io.iterations = o.iterations, io.seconds = o.cgal_seconds;
-    io.h_heart = mean_edge_length(heart.V, hF);
+    io.h_heart = mean_edge_length(heart.V, f.hF);
     io.h_outer = halo.boundary_edge > 0 ? halo.boundary_edge : mean_edge_length(halo.boundary.V, halo.boundary.F);
     Eigen::VectorXi heart_to_halo(heart.V.rows()), outer_to_halo(halo.outer.V.rows());
-    for (long v = 0; v < heart.V.rows(); ++v) heart_to_halo(v) = heart_local[size_t(v)];
-    for (long v = 0; v < halo.outer.V.rows(); ++v) outer_to_halo(v) = outer_local[size_t(v)];
+    for (long v = 0; v < heart.V.rows(); ++v) heart_to_halo(v) = f.heart_local[size_t(v)];
+    for (long v = 0; v < halo.outer.V.rows(); ++v) outer_to_halo(v) = f.outer_local[size_t(v)];
     const std::vector<Shell> shells{make_shell(halo.outer.V, halo.outer.T, outer_to_halo, halo.boundary_triangles, std::max(1, o.outer_rings)),
-                                    make_shell(heart.V, heart.T, heart_to_halo, hF, o.heart_rings)};
+                                    make_shell(heart.V, heart.T, heart_to_halo, f.hF, o.heart_rings)};
     RemeshCandidate cand = named(r.method + " + cgal");
     try {
-      RegionMesh c = improve_halo(best, int(nb), boundary, HF, SF, shells, io);
+      RegionMesh c = improve_halo(best, int(nb), boundary, f.HF, f.SF, shells, io);
       const QualitySummary q = summarize_quality(tet_quality(c.V, c.T));
       cand.tets = c.T.rows(), cand.min_dihedral = q.min_dihedral;
       if (q.min_dihedral >= best_min) best = std::move(c), best_min = q.min_dihedral, r.method = cand.name;
@@ -156,7 +216,7 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
     RemeshCandidate cand = named("gmsh " + alg_name(other.algorithm));
     RegionMesh h;
     try {
-      h = fill_region(P, SF, {HF}, other);
+      h = fill_region(f.P, f.SF, {f.HF}, other);
       const QualitySummary q = summarize_quality(tet_quality(h.V, h.T));
       cand.tets = h.T.rows(), cand.min_dihedral = q.min_dihedral;
     } catch (const AlgorithmError& e) {
@@ -176,8 +236,30 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
     for (const auto& c : r.candidates) tried += (tried.empty() ? "" : ", ") + c.name + " " + std::to_string(c.min_dihedral);
     throw AlgorithmError("remesh: the best halo mesh has a minimum dihedral angle of " + std::to_string(best_min) +
                          " deg, below --min-dihedral " + std::to_string(o.min_dihedral) + " deg (tried: " + tried +
-                         "); nothing written");
+                         ")" + (fallback.empty() ? "" : "; " + fallback) + "; nothing written");
   }
+  if (!fallback.empty()) r.method += " (" + fallback + ")";
+  return best;
+}
+} // namespace
+
+TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable& table,
+                       const RemeshOptions& o, RemeshReport& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (heart.T.rows() != halo.heart.T.rows() || heart.V.rows() != halo.heart.V.rows() || heart.T != halo.heart.T)
+    throw UsageError("remesh: the moved heart does not have the connectivity of the halo's heart.vtu (" +
+                     std::to_string(heart.V.rows()) + " points, " + std::to_string(heart.T.rows()) + " tets vs " +
+                     std::to_string(halo.heart.V.rows()) + ", " + std::to_string(halo.heart.T.rows()) + ")");
+  const Frame f = make_frame(halo, heart, table);
+  r.minimum_clearance = o.clearance >= 0 ? o.clearance : halo.clearance;
+  {
+    const ObstacleTree tree(halo.boundary, TagTable{});
+    r.clearance = inside_clearance(tree, heart.V, f.hF);
+  }
+  require_clearance(r.clearance, r.minimum_clearance, "remesh");
+  const RegionMesh best = mesh_halo(halo, heart, o, f, r);
+  const long ns = f.ns, nh = f.nh, nb = f.nb;
+  const std::vector<int>& hpts = f.hpts;
   // Assemble.
   const long no = halo.outer.V.rows(), nho = heart.V.rows(), nto = halo.outer.T.rows(), nth = heart.T.rows();
   TetMesh m;
@@ -206,53 +288,19 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
   return m;
 }
 
-nlohmann::ordered_json quality_summary_json(const QualitySummary& s) {
-  nlohmann::ordered_json j;
-  j["tets"] = s.tets;
-  j["min_dihedral_deg"] = s.min_dihedral;
-  j["max_dihedral_deg"] = s.max_dihedral;
-  j["min_volume_mm3"] = s.min_volume;
-  j["max_volume_mm3"] = s.max_volume;
-  j["total_volume_mm3"] = s.total_volume;
-  j["radius_edge_max"] = s.radius_edge_max;
-  nlohmann::ordered_json p;
-  for (size_t i = 0; i < s.percentiles.size() && i < s.radius_edge_percentiles.size(); ++i)
-    p["p" + std::to_string(int(s.percentiles[i]))] = s.radius_edge_percentiles[i];
-  j["radius_edge_percentiles"] = p;
-  j["min_dihedral_histogram"] = {{"bin_deg", s.min_dihedral_histogram.empty() ? 0.0 : 180.0 / double(s.min_dihedral_histogram.size())},
-                                 {"counts", s.min_dihedral_histogram}};
-  return j;
-}
-
-nlohmann::ordered_json report_json(const RemeshReport& r) {
-  const auto q = quality_summary_json;
-  nlohmann::ordered_json j;
-  j["units"] = {{"length", "mm"}, {"volume", "mm^3"}, {"angle", "deg"}, {"time", "s"}};
-  j["method"] = r.method;
-  nlohmann::ordered_json cands = nlohmann::ordered_json::array();
-  for (const auto& c : r.candidates) {
-    nlohmann::ordered_json e{{"name", c.name}, {"tets", c.tets}, {"min_dihedral_deg", c.min_dihedral}, {"seconds", c.seconds}};
-    if (!c.note.empty()) e["failed"] = c.note;
-    if (c.optimized) {
-      const OptimizeReport& p = c.optimizer;
-      e["optimizer"] = {{"min_dihedral_before_deg", p.before_min_deg}, {"min_dihedral_after_deg", p.after_min_deg},
-                        {"below_target_before", p.below_target_before}, {"below_target_after", p.below_target_after},
-                        {"flips23", p.flips23}, {"flips32", p.flips32}, {"edge_removals", p.edge_removals},
-                        {"smooths", p.smooths}, {"insertions", p.insertions}, {"passes", p.passes}, {"seconds", p.seconds}};
-    }
-    cands.push_back(e);
-  }
-  j["candidates"] = cands;
-  j["clearance"] = {{"distance", r.clearance.distance}, {"minimum", r.minimum_clearance},
-                    {"heart_point", {r.clearance.heart_point.x(), r.clearance.heart_point.y(), r.clearance.heart_point.z()}}};
-  j["halo"] = q(r.final);
-  j["gmsh"] = q(r.gmsh);
-  j["layout"] = {{"points", {{"outer", {0, r.outer_points}}, {"heart", {r.outer_points, r.outer_points + r.heart_points}},
-                             {"halo", {r.outer_points + r.heart_points, r.outer_points + r.heart_points + r.halo_points}}}},
-                 {"cells", {{"outer", {0, r.outer_tets}}, {"heart", {r.outer_tets, r.outer_tets + r.heart_tets}},
-                            {"halo", {r.outer_tets + r.heart_tets, r.outer_tets + r.heart_tets + r.halo_tets}}}}};
-  j["seconds"] = {{"gmsh", r.seconds_gmsh}, {"cgal", r.seconds_cgal}, {"optimize", r.seconds_optimize}, {"total", r.seconds_total}};
-  return j;
+HaloReference make_reference(const HaloDir& halo, const TagTable& table, const RemeshOptions& options, RemeshReport& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RemeshOptions o = options;
+  o.initial = InitialMesh::gmsh;
+  const Frame f = make_frame(halo, halo.heart, table);
+  HaloReference ref;
+  ref.mesh = mesh_halo(halo, halo.heart, o, f, r);
+  ref.boundary_points = halo.boundary_points;
+  ref.heart_points = Eigen::Map<const Eigen::VectorXi>(f.hpts.data(), f.nh);
+  r.final = summarize_quality(tet_quality(ref.mesh.V, ref.mesh.T));
+  r.halo_tets = ref.mesh.T.rows(), r.halo_points = ref.mesh.V.rows() - f.nb;
+  r.seconds_total = since(t0);
+  return ref;
 }
 
 } // namespace ecgtwin

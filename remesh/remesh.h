@@ -6,13 +6,21 @@
 #include "geometry/tag_table.h"
 #include "remesh/halo.h"
 #include "remesh/improve.h"
+#include "remesh/morph.h"
 #include "remesh/optimize.h"
 
 #include <nlohmann/json.hpp>
 
 namespace ecgtwin {
 
+/// Where the initial halo mesh comes from: the morph of the halo folder's reference mesh
+/// (remesh/morph.h), Gmsh, or (automatic) the morph if the folder has a reference, with Gmsh
+/// as the fallback when the morph fails or ends below min_dihedral.
+enum class InitialMesh { automatic, morph, gmsh };
+
 struct RemeshOptions {
+  InitialMesh initial = InitialMesh::automatic;
+  MorphOptions morph;          ///< the morph (its optimize/optimize_seconds are set from the below)
   FillOptions fill;            ///< initial tetrahedralisation (Gmsh)
   /// CGAL tetrahedral_isotropic_remeshing iterations on the Gmsh mesh, before the optimiser
   /// (kept if it does not lower the minimum angle); 0 (default): no CGAL pass (docs/remesh.md).
@@ -53,7 +61,9 @@ struct RemeshReport {
   long gmsh_tets = 0, halo_tets = 0, halo_points = 0;
   std::string method;                  ///< the candidate kept (and why)
   std::vector<RemeshCandidate> candidates;
-  double seconds_gmsh = 0, seconds_cgal = 0, seconds_optimize = 0, seconds_total = 0;
+  bool morphed = false;                ///< the morph was tried
+  MorphReport morph;
+  double seconds_gmsh = 0, seconds_cgal = 0, seconds_optimize = 0, seconds_morph = 0, seconds_total = 0;
   long outer_points = 0, heart_points = 0, outer_tets = 0, heart_tets = 0;
 };
 
@@ -65,6 +75,16 @@ struct RemeshReport {
 /// the best halo mesh is below options.min_dihedral.
 TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable& table,
                        const RemeshOptions& options, RemeshReport& report);
+
+/// The halo mesh of the unmoved heart (halo.heart) by the Gmsh path of `options` (the
+/// morph is not used), with its point ids, to be stored as the folder's reference.
+/// AlgorithmError as remesh_variant.
+HaloReference make_reference(const HaloDir& halo, const TagTable& table, const RemeshOptions& options,
+                             RemeshReport& report);
+
+/// Writes DIR/reference.bin (write_reference) and adds it to DIR/halo.json ("files"."reference"
+/// and a "reference" entry: counts, min dihedral, method), rewritten atomically.
+void attach_reference(const std::string& halo_json, const HaloReference& ref, const RemeshReport& report);
 
 /// A quality summary as JSON (tets, dihedral extremes, volumes, radius-edge maximum and
 /// percentiles, min-dihedral histogram); used by quality.json and halo.json.

@@ -2,12 +2,15 @@
 // (the cells outside the halo, unchanged), the heart, the halo boundary and halo.json
 // (docs/remesh.md).
 #include "common.h"
+#include "geometry/atomic_file.h"
 #include "geometry/errors.h"
 #include "geometry/io/read_mesh.h"
 #include "remesh/halo.h"
+#include "remesh/remesh.h"
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 namespace ecgtwin::cli {
@@ -16,6 +19,7 @@ void verb_halo(CLI::App& app) {
   auto c = std::make_shared<Common>();
   auto input = std::make_shared<std::string>();
   auto o = std::make_shared<HaloOptions>();
+  auto no_reference = std::make_shared<bool>(false);
   auto* sub = app.add_subcommand("halo", "Split a model into the outer part, the heart and the halo (the non-kept cells in a ball around the heart, with a clean boundary) and write halo.json");
   add_input(sub, *input, "MODEL", "Whole model (heart and torso)");
   add_tags(sub, *c);
@@ -27,19 +31,29 @@ void verb_halo(CLI::App& app) {
   sub->add_option("--clearance", o->clearance, "Minimum heart-to-halo-boundary distance kept by remesh, mm (default: twice the heart surface's mean edge)");
   sub->add_option("--keep-tissues", o->keep_tissues, "Tissues (names or tags, comma-separated) that never become halo tissue; \"\" for none (default skin,fat)")->delimiter(',');
   sub->add_option("--min-wedge", o->carve.min_wedge, "Smallest halo-side angle at a halo boundary edge, deg (default 60)");
-  add_output(sub, *c, "Output folder (outer.vtu, heart.vtu, index maps, halo.json)");
+  sub->add_flag("--no-reference", *no_reference, "Do not build the reference halo mesh (Gmsh + optimiser for the unmoved heart; reference.bin) that `remesh` morphs");
+  add_output(sub, *c, "Output folder (outer.vtu, heart.vtu, index maps, reference.bin, halo.json)");
   add_json(sub, *c);
   add_quiet(sub, *c);
   add_threads(sub, *c);
-  sub->callback([c, input, o] {
+  sub->callback([c, input, o, no_reference] {
     const auto threads = apply_threads(*c);
     o->keep_tissues.erase(std::remove(o->keep_tissues.begin(), o->keep_tissues.end(), std::string()), o->keep_tissues.end());
     const TagTable table = c->tags.empty() ? default_tag_table() : read_tag_table(c->tags);
     const TetMesh model = read_mesh(*input);
     const HaloParts p = carve_halo(model, table, *o);
-    const auto j = write_halo(c->output, p, *input, table);
-    if (c->json) std::cout << j.dump(2) << '\n';
+    auto j = write_halo(c->output, p, *input, table);
     char line[300];
+    if (!*no_reference) {
+      const std::string path = (std::filesystem::path(c->output) / "halo.json").string();
+      RemeshReport r;
+      const HaloReference ref = make_reference(read_halo_dir(path), table, RemeshOptions{}, r);
+      attach_reference(path, ref, r);
+      j = nlohmann::ordered_json::parse(read_file(path));
+      std::snprintf(line, sizeof line, "reference halo mesh: %ld tets, min dihedral %.2f deg (%s), %.1f s", long(ref.mesh.T.rows()), r.final.min_dihedral, r.method.c_str(), r.seconds_total);
+      log(*c, "halo", line);
+    }
+    if (c->json) std::cout << j.dump(2) << '\n';
     std::snprintf(line, sizeof line, "ball radius %.3f mm, clearance %.3f mm (unmoved heart %.3f mm from the halo boundary); halo %ld cells, boundary %ld triangles (smallest wedge %.1f deg); outer %ld tets, heart %ld tets",
                   p.ball.radius, p.clearance, p.reference.distance, p.halo_cells, long(p.boundary.F.rows()), p.carve.min_wedge, long(p.outer.T.rows()), long(p.heart.T.rows()));
     log(*c, "halo", line);

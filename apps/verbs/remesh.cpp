@@ -17,7 +17,7 @@ namespace {
 struct Args {
   std::string halo, heart, quality;
   RemeshOptions options;
-  std::string algorithm = "delaunay";
+  std::string algorithm = "delaunay", initial = "auto";
   std::vector<std::string> gmsh_set;
 };
 } // namespace
@@ -29,6 +29,9 @@ void verb_remesh(CLI::App& app) {
   sub->add_option("--halo", a->halo, "halo.json written by `ecgtwin halo`")->required();
   sub->add_option("--heart", a->heart, "Moved heart (ecgtwin transform of the halo folder's heart.vtu)")->required();
   sub->add_option("--json", a->quality, "Write the quality report to this JSON file (without a file: print it on stdout)")->expected(0, 1);
+  sub->add_option("--initial", a->initial, "Initial halo mesh: morph (of the halo folder's reference mesh), gmsh, or auto: morph if the folder has a reference, Gmsh if not or if the morph fails (default auto)")->check(CLI::IsMember({"auto", "morph", "gmsh"}));
+  sub->add_option("--morph-steps", a->options.morph.max_steps, "Morph: at most this many displacement solves (fractions tried, accepted or halved) (default 12)");
+  sub->add_option("--morph-floor", a->options.morph.step_floor_deg, "Morph: a fraction of the displacement is accepted if every tet keeps this minimum dihedral angle, deg (default 4)");
   sub->add_option("--iterations", a->options.iterations, "CGAL tetrahedral_isotropic_remeshing iterations before the optimiser; 0: none (default 0)");
   sub->add_option("--min-dihedral-goal", a->options.min_dihedral_goal, "Below this minimum dihedral angle (deg) after the optimiser, the other Gmsh algorithm (+ optimiser) is tried too; 0: never (default 0; HXT is not byte-deterministic)");
   sub->add_option("--min-dihedral", a->options.min_dihedral, "Refuse (exit 1, nothing written) when the best halo mesh's minimum dihedral angle is below this (deg); 0: accept any valid mesh (default 12)");
@@ -51,6 +54,8 @@ void verb_remesh(CLI::App& app) {
   sub->callback([c, a, json_opt] {
     const auto threads = apply_threads(*c);
     a->options.fill.algorithm = a->algorithm == "hxt" ? 10 : 1;
+    a->options.initial = a->initial == "morph" ? InitialMesh::morph : a->initial == "gmsh" ? InitialMesh::gmsh : InitialMesh::automatic;
+    if (a->options.morph.max_steps < 1) throw UsageError("--morph-steps must be >= 1");
     if (a->options.iterations < 0) throw UsageError("--iterations must be >= 0");
     for (const auto& kv : a->gmsh_set) {
       const size_t eq = kv.find('=');
@@ -70,7 +75,7 @@ void verb_remesh(CLI::App& app) {
     if (!a->quality.empty()) write_atomically(a->quality, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
     else if (json_opt->count()) std::cout << j.dump(2) << '\n';
     char line[300];
-    std::snprintf(line, sizeof line, "halo %ld tets, min dihedral %.2f deg (gmsh %.2f), %s, %.2f s; clearance %.3f mm; wrote %s",
+    std::snprintf(line, sizeof line, "halo %ld tets, min dihedral %.2f deg (initial %.2f), %s, %.2f s; clearance %.3f mm; wrote %s",
                   r.halo_tets, r.final.min_dihedral, r.gmsh.min_dihedral, r.method.c_str(), r.seconds_total, r.clearance.distance, c->output.c_str());
     log(*c, "remesh", line);
   });

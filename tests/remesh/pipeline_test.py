@@ -13,7 +13,7 @@ synthetic.make_model("model.vtu", n=(26, 26, 26), half=(170.0, 170.0, 170.0))
 model = "model.vtu"
 tiny = os.path.join(SRC, "meshes", "tiny.vtu")
 HALO = ["--max-translation", "8", "--max-rotation", "10", "--max-scale", "1.05", "--margin", "2", "--clearance", "5"]
-run("halo", model, *HALO, "-o", "h", "-q")
+run("halo", model, *HALO, "--no-reference", "-o", "h", "-q")  # the Gmsh path (the morph: morph_test.py)
 j = json.load(open("h/halo.json"))
 assert j["units"]["length"] == "mm" and len(j["centre"]) == 3 and j["radius"] > 0 and j["clearance"] == 5
 assert j["boundary"]["file"] == "boundary.vtp" and j["boundary"]["triangles"] > 0 and j["halo_tissues"], j

@@ -263,3 +263,67 @@ TEST(Remesh, RefusesAnotherConnectivity) {
   RemeshReport r;
   EXPECT_THROW(remesh_variant(c.dir, heart, c.table, {}, r), UsageError);
 }
+
+namespace {
+// The faces of a region mesh with one tet (its boundary), in local ids.
+Tris one_sided_faces(const Tets& T) {
+  std::map<std::array<int, 3>, std::pair<int, std::array<int, 3>>> faces;
+  for (long t = 0; t < T.rows(); ++t)
+    for (int k = 0; k < 4; ++k) {
+      std::array<int, 3> f{}, s{};
+      for (int i = 0, j = 0; i < 4; ++i)
+        if (i != k) f[size_t(j++)] = T(t, i);
+      s = f;
+      std::sort(s.begin(), s.end());
+      auto& e = faces[s];
+      ++e.first, e.second = f;
+    }
+  std::vector<std::array<int, 3>> out;
+  for (const auto& [key, e] : faces)
+    if (e.first == 1) out.push_back(e.second);
+  Tris F(long(out.size()), 3);
+  for (size_t i = 0; i < out.size(); ++i) F.row(long(i)) << out[i][0], out[i][1], out[i][2];
+  return F;
+}
+} // namespace
+
+TEST(Morph, ReferenceRoundTripsAndZeroDisplacementIsTheReference) {
+  const Chain& c = chain();
+  RemeshReport r;
+  const HaloReference ref = make_reference(c.dir, c.table, RemeshOptions{}, r);
+  EXPECT_GE(r.final.min_dihedral, 12);
+  EXPECT_EQ(ref.boundary_points, c.dir.boundary_points);
+  write_reference("morph_ref.bin", ref);
+  const HaloReference back = read_reference("morph_ref.bin");
+  EXPECT_EQ(back.boundary_points, ref.boundary_points);
+  EXPECT_EQ(back.heart_points, ref.heart_points);
+  EXPECT_TRUE(same_bits(back.mesh.V, ref.mesh.V));
+  EXPECT_EQ(back.mesh.T, ref.mesh.T);
+  // The heart surface where it is: the Laplacian's right-hand side is zero, so the morph
+  // returns the reference bit for bit in one step.
+  const long ns = ref.boundary_points.size(), nh = ref.heart_points.size();
+  const Tris boundary = one_sided_faces(ref.mesh.T);
+  MorphOptions mo;
+  MorphReport mr;
+  const RegionMesh m = morph_halo(ref, ref.mesh.V.middleRows(ns, nh), boundary, mo, mr);
+  EXPECT_EQ(mr.steps, 1);
+  EXPECT_EQ(mr.solves, 1);
+  EXPECT_TRUE(same_bits(m.V, ref.mesh.V));
+  EXPECT_EQ(m.T, ref.mesh.T);
+  // A heart surface moved by 3 mm: moved bit for bit, the halo boundary kept, nothing inverted.
+  Points moved = ref.mesh.V.middleRows(ns, nh);
+  moved.col(0).array() += 3.0;
+  MorphReport mr2;
+  const RegionMesh m2 = morph_halo(ref, moved, boundary, mo, mr2);
+  EXPECT_TRUE(same_bits(m2.V.middleRows(ns, nh), moved));
+  EXPECT_TRUE(same_bits(m2.V.topRows(ns), ref.mesh.V.topRows(ns)));
+  EXPECT_EQ(check_region(m2, boundary, m2.V.topRows(ns + nh)), "");
+  // Wrong inputs: a heart surface of another size; a file that is not a reference.
+  EXPECT_THROW(morph_halo(ref, moved.topRows(nh - 1), boundary, mo, mr2), UsageError);
+  write_reference("morph_ref.bin", ref);
+  std::FILE* f = std::fopen("morph_ref.bin", "r+b");
+  ASSERT_NE(f, nullptr);
+  std::fputs("NOT-A-REFERENCE!", f);
+  std::fclose(f);
+  EXPECT_THROW(read_reference("morph_ref.bin"), FormatError);
+}

@@ -1,0 +1,203 @@
+#include "remesh/morph.h"
+
+#include "geometry/atomic_file.h"
+#include "geometry/errors.h"
+
+#include <Eigen/Dense>
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/Sparse>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+
+namespace ecgtwin {
+
+namespace {
+constexpr char kMagic[] = "ECGTWIN-HALOREF1";  // 16 bytes, no terminator written
+
+double since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+template <class T> void put(std::ostream& os, const T* p, size_t n) {
+  os.write(reinterpret_cast<const char*>(p), std::streamsize(n * sizeof(T)));
+}
+
+
+// The displacement of the free points (local ids >= nb) that extends `ub` (the displacement
+// of points [ns, nb); points [0, ns) do not move) harmonically with element weights
+// 1 / volume: for each tet, K_e = vol * (1 / vol) * G G^T with G the P1 basis gradients.
+// Conjugate gradients with a Jacobi preconditioner (Eigen, single-threaded: deterministic).
+Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, const MorphOptions& o, long& iterations) {
+  const long nfree = m.V.rows() - nb;
+  Points U = Points::Zero(nfree, 3);
+  if (nfree == 0) return U;
+  std::vector<long> ri, ci;
+  std::vector<double> vals;
+  ri.reserve(size_t(m.T.rows()) * 10), ci.reserve(size_t(m.T.rows()) * 10), vals.reserve(size_t(m.T.rows()) * 10);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nfree, 3);
+  for (long t = 0; t < m.T.rows(); ++t) {
+    Eigen::Matrix3d J;
+    const Eigen::Vector3d p0 = m.V.row(m.T(t, 0)).transpose();
+    for (int k = 0; k < 3; ++k) J.col(k) = m.V.row(m.T(t, k + 1)).transpose() - p0;
+    const double det = J.determinant();
+    if (!(det > 0)) throw AlgorithmError("morph: tet " + std::to_string(t) + " is inverted before a solve");
+    const Eigen::Matrix3d Jit = J.inverse().transpose();
+    Eigen::Matrix<double, 4, 3> G;
+    G.row(1) = Jit.col(0).transpose(), G.row(2) = Jit.col(1).transpose(), G.row(3) = Jit.col(2).transpose();
+    G.row(0) = -(G.row(1) + G.row(2) + G.row(3));
+    const Eigen::Matrix4d Ke = G * G.transpose();  // vol * (1 / vol) * G G^T
+    for (int a = 0; a < 4; ++a) {
+      const long ia = long(m.T(t, a)) - nb;
+      if (ia < 0) continue;
+      for (int b = 0; b < 4; ++b) {
+        const long vb = m.T(t, b), ib = vb - nb;
+        if (ib < 0) {
+          if (vb >= ns) rhs.row(ia) -= Ke(a, b) * ub.row(vb - ns);
+        } else if (ia <= ib) {
+          ri.push_back(ia), ci.push_back(ib), vals.push_back(Ke(a, b));
+        }
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> A(nfree, nfree);
+  {
+    std::vector<Eigen::Triplet<double>> trip;
+    trip.reserve(vals.size() * 2);
+    for (size_t k = 0; k < vals.size(); ++k) {
+      trip.emplace_back(ri[k], ci[k], vals[k]);
+      if (ri[k] != ci[k]) trip.emplace_back(ci[k], ri[k], vals[k]);
+    }
+    A.setFromTriplets(trip.begin(), trip.end());
+  }
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
+  cg.setTolerance(o.tolerance);
+  cg.setMaxIterations(o.max_iterations);
+  cg.compute(A);
+  if (cg.info() != Eigen::Success) throw AlgorithmError("morph: the displacement Laplacian could not be set up");
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::VectorXd x = cg.solve(rhs.col(k));
+    if (!x.allFinite()) throw AlgorithmError("morph: the displacement solve diverged");
+    U.col(k) = x;
+    iterations = std::max(iterations, long(cg.iterations()));
+  }
+  return U;
+}
+
+// The smallest min dihedral angle over the tets (-1 if one is inverted or flat).
+double min_dihedral(const RegionMesh& m) {
+  double q = 180;
+  for (long t = 0; t < m.T.rows(); ++t) {
+    const double d = tet_min_dihedral(m.V.row(m.T(t, 0)).transpose(), m.V.row(m.T(t, 1)).transpose(),
+                                      m.V.row(m.T(t, 2)).transpose(), m.V.row(m.T(t, 3)).transpose());
+    if (d < q) q = d;
+    if (q < 0) break;
+  }
+  return q;
+}
+} // namespace
+
+void write_reference(const std::string& path, const HaloReference& ref) {
+  write_atomically(path, [&](std::ostream& os) {
+    os.write(kMagic, 16);
+    const std::int64_t n[4] = {ref.boundary_points.size(), ref.heart_points.size(), ref.mesh.V.rows(), ref.mesh.T.rows()};
+    put(os, n, 4);
+    put(os, ref.boundary_points.data(), size_t(n[0]));
+    put(os, ref.heart_points.data(), size_t(n[1]));
+    put(os, ref.mesh.V.data(), size_t(n[2]) * 3);
+    put(os, ref.mesh.T.data(), size_t(n[3]) * 4);
+  });
+}
+
+HaloReference read_reference(const std::string& path) {
+  const std::string s = read_file(path);
+  std::int64_t n[4] = {0, 0, 0, 0};
+  if (s.size() < 16 + sizeof n || std::memcmp(s.data(), kMagic, 16) != 0)
+    throw FormatError(path, "not a halo reference file (expected the header " + std::string(kMagic) + ")");
+  std::memcpy(n, s.data() + 16, sizeof n);
+  const bool sane = n[0] > 0 && n[1] > 0 && n[2] >= n[0] + n[1] && n[3] > 0 && n[2] < (1ll << 31) && n[3] < (1ll << 31);
+  const size_t want = 16 + sizeof n + size_t(n[0] + n[1]) * 4 + size_t(n[2]) * 24 + size_t(n[3]) * 16;
+  if (!sane || s.size() != want)
+    throw FormatError(path, "halo reference has inconsistent counts or size (" + std::to_string(s.size()) + " bytes)");
+  HaloReference r;
+  r.boundary_points.resize(n[0]), r.heart_points.resize(n[1]);
+  r.mesh.V.resize(n[2], 3), r.mesh.T.resize(n[3], 4);
+  const char* p = s.data() + 16 + sizeof n;
+  std::memcpy(r.boundary_points.data(), p, size_t(n[0]) * 4), p += size_t(n[0]) * 4;
+  std::memcpy(r.heart_points.data(), p, size_t(n[1]) * 4), p += size_t(n[1]) * 4;
+  std::memcpy(r.mesh.V.data(), p, size_t(n[2]) * 24), p += size_t(n[2]) * 24;
+  std::memcpy(r.mesh.T.data(), p, size_t(n[3]) * 16);
+  if (r.mesh.T.minCoeff() < 0 || r.mesh.T.maxCoeff() >= n[2]) throw FormatError(path, "halo reference tet refers to a point out of range");
+  if (!r.mesh.V.allFinite()) throw FormatError(path, "halo reference has a non-finite point");
+  return r;
+}
+
+RegionMesh morph_halo(const HaloReference& ref, const Points& heart_surface, const Tris& boundary,
+                      const MorphOptions& o, MorphReport& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const long ns = ref.boundary_points.size(), nh = ref.heart_points.size(), nb = ns + nh;
+  if (heart_surface.rows() != nh) throw UsageError("morph: " + std::to_string(heart_surface.rows()) + " heart surface points for a reference with " + std::to_string(nh));
+  const Points H0 = ref.mesh.V.middleRows(ns, nh);
+  const Points D = heart_surface - H0;
+  RegionMesh cur = ref.mesh;
+  double done = 0, step = 1, last_min = 180, tried = 0;
+  // One solve per accepted step: the extension is linear in the boundary displacement, so a
+  // fraction of the remaining move is that fraction of the solution; it is halved (no new
+  // solve) until every tet keeps the floor.
+  while (done < 1) {
+    if (r.solves >= std::max(1, o.max_steps)) {
+      char msg[300];
+      std::snprintf(msg, sizeof msg, "morph: step budget of %d solves spent at %.3f of the displacement (the last fraction tried, %.4f, gave a min dihedral of %.2f deg; the floor is %.2f)",
+                    std::max(1, o.max_steps), done, tried, last_min, o.step_floor_deg);
+      throw AlgorithmError(msg);
+    }
+    auto t = std::chrono::steady_clock::now();
+    ++r.solves;
+    const Points Ub = heart_surface - cur.V.middleRows(ns, nh);
+    const Points U = solve_extension(cur, ns, nb, Ub, o, r.cg_iterations);
+    const double rest = 1 - done;
+    bool accepted = false;
+    RegionMesh trial = cur;
+    for (step = std::min(step, rest); step >= o.min_fraction; step /= 2) {
+      const double next = step >= rest ? 1.0 : done + step;
+      tried = next - done;
+      const double f = next >= 1 ? 1.0 : step / rest;
+      trial.V = cur.V;
+      trial.V.middleRows(ns, nh) = next >= 1 ? heart_surface : Points(H0 + next * D);
+      trial.V.bottomRows(U.rows()) += f * U;
+      last_min = min_dihedral(trial);
+      if (last_min >= o.step_floor_deg) {
+        accepted = true, done = next;
+        break;
+      }
+    }
+    r.seconds_solve += since(t);
+    if (!accepted) {
+      char msg[300];
+      std::snprintf(msg, sizeof msg, "morph: at %.3f of the displacement, no fraction down to %.4f keeps the min dihedral above %.2f deg (%.2f)",
+                    done, o.min_fraction, o.step_floor_deg, last_min);
+      throw AlgorithmError(msg);
+    }
+    cur = std::move(trial), ++r.steps;
+    r.fractions.push_back(done), r.step_min_deg.push_back(last_min);
+    if (done < 1 && o.optimize.target_deg > 0) {
+      t = std::chrono::steady_clock::now();
+      OptimizeReport rep;
+      cur = optimize_halo(cur, int(nb), boundary, o.optimize, o.optimize_seconds, rep);
+      r.optimizer_insertions += rep.insertions;
+      r.seconds_optimize += since(t);
+    }
+  }
+  Points fixed(nb, 3);
+  fixed << ref.mesh.V.topRows(ns), heart_surface;
+  const std::string bad = check_region(cur, boundary, fixed);
+  if (!bad.empty()) throw AlgorithmError("morph: the morphed halo does not conform to the boundary: " + bad);
+  r.seconds = since(t0);
+  return cur;
+}
+
+} // namespace ecgtwin

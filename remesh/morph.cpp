@@ -32,49 +32,71 @@ template <class T> void put(std::ostream& os, const T* p, size_t n) {
 // of points [ns, nb); points [0, ns) do not move) harmonically with element weights
 // 1 / volume: for each tet, K_e = vol * (1 / vol) * G G^T with G the P1 basis gradients.
 // Conjugate gradients with a Jacobi preconditioner (Eigen, single-threaded: deterministic).
-Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, const MorphOptions& o, long& iterations) {
+Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, const MorphOptions& o, MorphReport& r) {
+  const auto t0 = std::chrono::steady_clock::now();
   const long nfree = m.V.rows() - nb;
   Points U = Points::Zero(nfree, 3);
   if (nfree == 0) return U;
-  std::vector<long> ri, ci;
-  std::vector<double> vals;
-  ri.reserve(size_t(m.T.rows()) * 10), ci.reserve(size_t(m.T.rows()) * 10), vals.reserve(size_t(m.T.rows()) * 10);
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nfree, 3);
-  for (long t = 0; t < m.T.rows(); ++t) {
+  // Element matrices, then rows assembled point by point over the incident tets (in tet order:
+  // deterministic) into CSR.
+  const long nt = m.T.rows(), nv = m.V.rows();
+  std::vector<Eigen::Matrix4d> K(static_cast<size_t>(nt));
+  std::vector<int> start(size_t(nv) + 1, 0), inc(size_t(nt) * 4);
+  for (long t = 0; t < nt; ++t) {
     Eigen::Matrix3d J;
     const Eigen::Vector3d p0 = m.V.row(m.T(t, 0)).transpose();
     for (int k = 0; k < 3; ++k) J.col(k) = m.V.row(m.T(t, k + 1)).transpose() - p0;
-    const double det = J.determinant();
-    if (!(det > 0)) throw AlgorithmError("morph: tet " + std::to_string(t) + " is inverted before a solve");
+    if (!(J.determinant() > 0)) throw AlgorithmError("morph: tet " + std::to_string(t) + " is inverted before a solve");
     const Eigen::Matrix3d Jit = J.inverse().transpose();
     Eigen::Matrix<double, 4, 3> G;
     G.row(1) = Jit.col(0).transpose(), G.row(2) = Jit.col(1).transpose(), G.row(3) = Jit.col(2).transpose();
     G.row(0) = -(G.row(1) + G.row(2) + G.row(3));
-    const Eigen::Matrix4d Ke = G * G.transpose();  // vol * (1 / vol) * G G^T
-    for (int a = 0; a < 4; ++a) {
-      const long ia = long(m.T(t, a)) - nb;
-      if (ia < 0) continue;
+    K[size_t(t)] = G * G.transpose();  // vol * (1 / vol) * G G^T
+    for (int k = 0; k < 4; ++k) ++start[size_t(m.T(t, k)) + 1];
+  }
+  for (long v = 0; v < nv; ++v) start[size_t(v) + 1] += start[size_t(v)];
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (long t = 0; t < nt; ++t)
+      for (int k = 0; k < 4; ++k) inc[size_t(fill[size_t(m.T(t, k))]++)] = int(t);
+  }
+  std::vector<int> outer(size_t(nfree) + 1, 0), inner, cols;
+  std::vector<double> values;
+  inner.reserve(size_t(nfree) * 16), values.reserve(size_t(nfree) * 16);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nfree, 3);
+  for (long i = 0; i < nfree; ++i) {
+    const int v = int(nb + i);
+    cols.clear();
+    for (int e = start[size_t(v)]; e < start[size_t(v) + 1]; ++e)
+      for (int k = 0; k < 4; ++k)
+        if (m.T(inc[size_t(e)], k) >= nb) cols.push_back(m.T(inc[size_t(e)], k) - int(nb));
+    std::sort(cols.begin(), cols.end());
+    cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
+    const size_t base = inner.size();
+    inner.insert(inner.end(), cols.begin(), cols.end());
+    values.resize(inner.size(), 0.0);
+    for (int e = start[size_t(v)]; e < start[size_t(v) + 1]; ++e) {
+      const int t = inc[size_t(e)];
+      int a = 0;
+      while (m.T(t, a) != v) ++a;
       for (int b = 0; b < 4; ++b) {
-        const long vb = m.T(t, b), ib = vb - nb;
-        if (ib < 0) {
-          if (vb >= ns) rhs.row(ia) -= Ke(a, b) * ub.row(vb - ns);
-        } else if (ia <= ib) {
-          ri.push_back(ia), ci.push_back(ib), vals.push_back(Ke(a, b));
+        const int vb = m.T(t, b);
+        const double k = K[size_t(t)](a, b);
+        if (vb >= nb) {
+          const auto c = std::lower_bound(cols.begin(), cols.end(), vb - int(nb)) - cols.begin();
+          values[base + size_t(c)] += k;
+        } else if (vb >= ns) {
+          rhs.row(i) -= k * ub.row(vb - ns);
         }
       }
     }
+    outer[size_t(i) + 1] = int(inner.size());
   }
-  Eigen::SparseMatrix<double> A(nfree, nfree);
-  {
-    std::vector<Eigen::Triplet<double>> trip;
-    trip.reserve(vals.size() * 2);
-    for (size_t k = 0; k < vals.size(); ++k) {
-      trip.emplace_back(ri[k], ci[k], vals[k]);
-      if (ri[k] != ci[k]) trip.emplace_back(ci[k], ri[k], vals[k]);
-    }
-    A.setFromTriplets(trip.begin(), trip.end());
-  }
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> A = Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>>(
+      nfree, nfree, long(values.size()), outer.data(), inner.data(), values.data());
+  r.seconds_matrix += since(t0);
+  const auto t1 = std::chrono::steady_clock::now();
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double, Eigen::RowMajor>, Eigen::Lower | Eigen::Upper> cg;
   cg.setTolerance(o.tolerance);
   cg.setMaxIterations(o.max_iterations);
   cg.compute(A);
@@ -83,8 +105,9 @@ Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, 
     const Eigen::VectorXd x = cg.solve(rhs.col(k));
     if (!x.allFinite()) throw AlgorithmError("morph: the displacement solve diverged");
     U.col(k) = x;
-    iterations = std::max(iterations, long(cg.iterations()));
+    r.cg_iterations = std::max(r.cg_iterations, long(cg.iterations()));
   }
+  r.seconds_cg += since(t1);
   return U;
 }
 
@@ -158,7 +181,7 @@ RegionMesh morph_halo(const HaloReference& ref, const Points& heart_surface, con
     auto t = std::chrono::steady_clock::now();
     ++r.solves;
     const Points Ub = heart_surface - cur.V.middleRows(ns, nh);
-    const Points U = solve_extension(cur, ns, nb, Ub, o, r.cg_iterations);
+    const Points U = solve_extension(cur, ns, nb, Ub, o, r);
     const double rest = 1 - done;
     bool accepted = false;
     RegionMesh trial = cur;
@@ -187,7 +210,9 @@ RegionMesh morph_halo(const HaloReference& ref, const Points& heart_surface, con
     if (done < 1 && o.optimize.target_deg > 0) {
       t = std::chrono::steady_clock::now();
       OptimizeReport rep;
-      cur = optimize_halo(cur, int(nb), boundary, o.optimize, o.optimize_seconds, rep);
+      OptimizeOptions so = o.optimize;
+      if (o.step_target_deg > 0) so.target_deg = std::min(so.target_deg, o.step_target_deg);
+      cur = optimize_halo(cur, int(nb), boundary, so, o.optimize_seconds, rep);
       r.optimizer_insertions += rep.insertions;
       r.seconds_optimize += since(t);
     }

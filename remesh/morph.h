@@ -38,6 +38,9 @@ HaloReference read_reference(const std::string& path);
 struct MorphOptions {
   int max_steps = 12;        ///< solves (one per accepted fraction) allowed; at least 1
   double step_floor_deg = 4; ///< a fraction is accepted if every tet keeps a min dihedral >= this
+  /// Target of the optimiser between fractions, deg; <= 0 (default): the optimiser's own
+  /// (a 12 deg target was no cheaper at paper size: the final pass then had more to do).
+  double step_target_deg = 0;
   double min_fraction = 1.0 / 64; ///< smallest fraction of the move tried before giving up
   double tolerance = 1e-6;   ///< relative residual of the conjugate gradients
   int max_iterations = 5000; ///< per solve and component
@@ -54,6 +57,7 @@ struct MorphReport {
   std::vector<double> fractions;             ///< cumulative fraction after each accepted step
   std::vector<double> step_min_deg;          ///< min dihedral right after each accepted move
   double seconds_solve = 0, seconds_optimize = 0, seconds = 0;
+  double seconds_matrix = 0, seconds_cg = 0;  ///< parts of seconds_solve (the rest: the fraction checks)
   long optimizer_insertions = 0;
 };
 

@@ -260,6 +260,7 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
   const RegionMesh best = mesh_halo(halo, heart, o, f, r);
   const long ns = f.ns, nh = f.nh, nb = f.nb;
   const std::vector<int>& hpts = f.hpts;
+  const auto t_assemble = std::chrono::steady_clock::now();
   // Assemble.
   const long no = halo.outer.V.rows(), nho = heart.V.rows(), nto = halo.outer.T.rows(), nth = heart.T.rows();
   TetMesh m;
@@ -284,6 +285,7 @@ TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable
   r.final = summarize_quality(tet_quality(best.V, best.T));
   r.halo_tets = best.T.rows(), r.halo_points = best.V.rows() - nb;
   r.outer_points = no, r.heart_points = nho, r.outer_tets = nto, r.heart_tets = nth;
+  r.seconds_assemble = since(t_assemble);
   r.seconds_total = since(t0);
   return m;
 }

@@ -63,7 +63,8 @@ struct RemeshReport {
   std::vector<RemeshCandidate> candidates;
   bool morphed = false;                ///< the morph was tried
   MorphReport morph;
-  double seconds_gmsh = 0, seconds_cgal = 0, seconds_optimize = 0, seconds_morph = 0, seconds_total = 0;
+  double seconds_gmsh = 0, seconds_cgal = 0, seconds_optimize = 0, seconds_morph = 0, seconds_assemble = 0, seconds_total = 0;
+  double seconds_read = 0, seconds_write = 0;  ///< set by the verb (reading the halo folder and heart; writing the model)
   long outer_points = 0, heart_points = 0, outer_tets = 0, heart_tets = 0;
 };
 

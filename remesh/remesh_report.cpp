@@ -55,11 +55,12 @@ nlohmann::ordered_json report_json(const RemeshReport& r) {
   if (r.morphed) {
     const MorphReport& m = r.morph;
     j["morph"] = {{"solves", m.solves}, {"steps", m.steps}, {"cg_iterations_max", m.cg_iterations}, {"fractions", m.fractions}, {"step_min_dihedral_deg", m.step_min_deg},
-                  {"seconds_solve", m.seconds_solve}, {"seconds_step_optimize", m.seconds_optimize},
+                  {"seconds_solve", m.seconds_solve}, {"seconds_matrix", m.seconds_matrix}, {"seconds_cg", m.seconds_cg}, {"seconds_step_optimize", m.seconds_optimize},
                   {"step_insertions", m.optimizer_insertions}, {"seconds", m.seconds}};
   }
-  j["seconds"] = {{"gmsh", r.seconds_gmsh}, {"morph", r.seconds_morph}, {"cgal", r.seconds_cgal},
-                  {"optimize", r.seconds_optimize}, {"total", r.seconds_total}};
+  j["seconds"] = {{"read", r.seconds_read}, {"gmsh", r.seconds_gmsh}, {"morph", r.seconds_morph}, {"cgal", r.seconds_cgal},
+                  {"optimize", r.seconds_optimize}, {"assemble", r.seconds_assemble}, {"total", r.seconds_total},
+                  {"write", r.seconds_write}, {"total_note", "total: the meshing call (clearance, morph/Gmsh, optimiser, checks, assembly), without read and write"}};
   return j;
 }
 

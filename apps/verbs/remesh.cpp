@@ -6,6 +6,7 @@
 #include "geometry/io/read_mesh.h"
 #include "remesh/remesh.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -32,6 +33,7 @@ void verb_remesh(CLI::App& app) {
   sub->add_option("--initial", a->initial, "Initial halo mesh: morph (of the halo folder's reference mesh), gmsh, or auto: morph if the folder has a reference, Gmsh if not or if the morph fails (default auto)")->check(CLI::IsMember({"auto", "morph", "gmsh"}));
   sub->add_option("--morph-steps", a->options.morph.max_steps, "Morph: at most this many displacement solves (fractions tried, accepted or halved) (default 12)");
   sub->add_option("--morph-floor", a->options.morph.step_floor_deg, "Morph: a fraction of the displacement is accepted if every tet keeps this minimum dihedral angle, deg (default 4)");
+  sub->add_option("--morph-step-target", a->options.morph.step_target_deg, "Morph: the optimiser's target between fractions, deg; 0: --optimize-target (default 0)");
   sub->add_option("--iterations", a->options.iterations, "CGAL tetrahedral_isotropic_remeshing iterations before the optimiser; 0: none (default 0)");
   sub->add_option("--min-dihedral-goal", a->options.min_dihedral_goal, "Below this minimum dihedral angle (deg) after the optimiser, the other Gmsh algorithm (+ optimiser) is tried too; 0: never (default 0; HXT is not byte-deterministic)");
   sub->add_option("--min-dihedral", a->options.min_dihedral, "Refuse (exit 1, nothing written) when the best halo mesh's minimum dihedral angle is below this (deg); 0: accept any valid mesh (default 12)");
@@ -66,11 +68,16 @@ void verb_remesh(CLI::App& app) {
       a->options.fill.set.emplace_back(kv.substr(0, eq), v);
     }
     const TagTable table = c->tags.empty() ? default_tag_table() : read_tag_table(c->tags);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto seconds = [](std::chrono::steady_clock::time_point t) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count(); };
     const HaloDir halo = read_halo_dir(a->halo);
     const TetMesh heart = read_mesh(a->heart);
     RemeshReport r;
+    r.seconds_read = seconds(t0);
     const TetMesh m = remesh_variant(halo, heart, table, a->options, r);
+    const auto t1 = std::chrono::steady_clock::now();
     write_mesh(c->output, m);
+    r.seconds_write = seconds(t1);
     const auto j = report_json(r);
     if (!a->quality.empty()) write_atomically(a->quality, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
     else if (json_opt->count()) std::cout << j.dump(2) << '\n';

@@ -43,6 +43,7 @@ ap.add_argument("--seed", type=int, default=2026)
 ap.add_argument("--jobs", type=int, default=1)
 ap.add_argument("--work", default="/tmp/bench-remesh-s4/robustness")
 ap.add_argument("--halo-args", default="")
+ap.add_argument("--halo-dir", default=None, help="use this existing halo folder (its halo.json) instead of running `ecgtwin halo`")
 ap.add_argument("--remesh-args", default="")
 ap.add_argument("--timeout", type=float, default=1200.0, help="bound of one remesh run, s (a longer run is a hang)")
 ap.add_argument("--keep", action="store_true", help="keep the variant meshes")
@@ -63,12 +64,20 @@ def emit(rec):
 
 
 # 1. halo, axes, the study plan
-r = timed([EXE, "halo", a.model, *shlex.split(a.halo_args), "-o", "h", "-q"])
+if a.halo_dir:  # an existing folder (e.g. a paper model's: `halo` with its reference takes minutes)
+    if os.path.islink("h") or os.path.exists("h"):
+        os.remove("h") if os.path.islink("h") else None
+    if not os.path.exists("h"):
+        os.symlink(os.path.abspath(a.halo_dir), "h")
+    r = {"exit": 0, "wall": None, "user": None, "sys": None, "peak_mib": None}
+else:
+    r = timed([EXE, "halo", a.model, *shlex.split(a.halo_args), "-o", "h", "-q"])
 if r["exit"] != 0:
     emit({"step": "halo", "exit": r["exit"], "error": r["stderr"]})
     sys.exit(1)
 hj = json.load(open("h/halo.json"))
-emit({"step": "halo", "model": a.model, "wall": r["wall"], "cpu": cpu(r), "peak_mib": r["peak_mib"],
+emit({"step": "halo", "model": a.model, "halo_dir": a.halo_dir, "wall": r["wall"], "cpu": cpu(r) if r["user"] is not None else None,
+      "peak_mib": r["peak_mib"], "reference": hj.get("reference"),
       **{k: hj[k] for k in ("radius_choice", "clearance", "boundary", "reference_clearance", "halo_tissues", "carve", "counts")}})
 for cmd in ([EXE, "axes", "h/heart.vtu", "-o", "axes.json", "-q"],
             [EXE, "cohort", "--plan", "study", "--axes", "axes.json", "-o", "plan_study.json", "-q"]):
@@ -135,6 +144,8 @@ def run_variant(i):
                        candidates=[{k: c.get(k) for k in ("name", "tets", "min_dihedral_deg", "seconds", "failed", "note") if k in c}
                                    for c in q["candidates"]],
                        histogram_10deg=q["halo"]["min_dihedral_histogram"]["counts"])
+            if "morph" in q:  # the morph path: solves, fractions, time of each part
+                rec["morph"] = q["morph"]
             if dmin < floor:
                 rec.update(outcome="failed", reason=f"written with min dihedral {dmin:.3f} < floor {floor}")
             else:
@@ -183,4 +194,5 @@ emit({"step": "summary", "model": a.model, "variants": len(recs), "jobs": a.jobs
       "peak_mib": stats("peak_mib", meshed), "valid_min_dihedral_deg": stats("min_dihedral_deg", valid),
       "valid_halo_tets": stats("halo_tets", valid),
       "refused_quality_best_deg": stats("best_min_dihedral_deg", [x for x in recs if x.get("outcome") == "refused_quality"]),
-      "methods_kept": methods, "units": {"time": "s", "memory": "MiB", "angle": "deg"}})
+      "methods_kept": methods, "morph_steps": stats("steps", [x["morph"] for x in valid if "morph" in x]),
+      "morph_fallbacks": sum(1 for x in valid if "morph failed" in x["method"] or "morph reached" in x["method"]), "units": {"time": "s", "memory": "MiB", "angle": "deg"}})

@@ -47,11 +47,15 @@ void verb_halo(CLI::App& app) {
     if (!*no_reference) {
       const std::string path = (std::filesystem::path(c->output) / "halo.json").string();
       RemeshReport r;
-      const HaloReference ref = make_reference(read_halo_dir(path), table, RemeshOptions{}, r);
-      attach_reference(path, ref, r);
-      j = nlohmann::ordered_json::parse(read_file(path));
-      std::snprintf(line, sizeof line, "reference halo mesh: %ld tets, min dihedral %.2f deg (%s), %.1f s", long(ref.mesh.T.rows()), r.final.min_dihedral, r.method.c_str(), r.seconds_total);
-      log(*c, "halo", line);
+      try {  // the folder is complete without it: remesh then uses Gmsh
+        const HaloReference ref = make_reference(read_halo_dir(path), table, RemeshOptions{}, r);
+        attach_reference(path, ref, r);
+        j = nlohmann::ordered_json::parse(read_file(path));
+        std::snprintf(line, sizeof line, "reference halo mesh: %ld tets, min dihedral %.2f deg (%s), %.1f s", long(ref.mesh.T.rows()), r.final.min_dihedral, r.method.c_str(), r.seconds_total);
+        log(*c, "halo", line);
+      } catch (const AlgorithmError& e) {
+        std::cerr << "ecgtwin halo: no reference halo mesh (remesh will use Gmsh): " << e.what() << '\n';
+      }
     }
     if (c->json) std::cout << j.dump(2) << '\n';
     std::snprintf(line, sizeof line, "ball radius %.3f mm, clearance %.3f mm (unmoved heart %.3f mm from the halo boundary); halo %ld cells, boundary %ld triangles (smallest wedge %.1f deg); outer %ld tets, heart %ld tets",

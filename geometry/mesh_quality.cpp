@@ -50,6 +50,14 @@ std::array<double, 6> tet_dihedral_angles(const Eigen::Vector3d& a, const Eigen:
   return out;
 }
 
+double tet_min_dihedral_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                              const Eigen::Vector3d& c, const Eigen::Vector3d& d) {
+  double lo = kNaN;
+  for (double x : tet_dihedral_angles(a, b, c, d))
+    if (!std::isnan(x)) lo = std::isnan(lo) ? x : std::min(lo, x);
+  return lo;
+}
+
 double tet_radius_edge(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                        const Eigen::Vector3d& c, const Eigen::Vector3d& d) {
   const Eigen::Vector3d u = b - a, v = c - a, w = d - a;

@@ -21,6 +21,11 @@ double tet_signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 std::array<double, 6> tet_dihedral_angles(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                           const Eigen::Vector3d& c, const Eigen::Vector3d& d);
 
+/// The smallest of tet_dihedral_angles (degrees, the same formula bit for bit, NaN angles
+/// skipped; NaN if all are). Independent of orientation: callers check the volume's sign.
+double tet_min_dihedral_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                              const Eigen::Vector3d& c, const Eigen::Vector3d& d);
+
 /// Circumradius over shortest edge length (dimensionless): sqrt(6)/4 ≈ 0.612 for the
 /// regular tet (the minimum), +inf for a flat tet.
 double tet_radius_edge(const Eigen::Vector3d& a, const Eigen::Vector3d& b,

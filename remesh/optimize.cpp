@@ -18,13 +18,9 @@ namespace ecgtwin {
 double tet_min_dihedral(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                         const Eigen::Vector3d& d) {
   if (!(tet_signed_volume(a, b, c, d) > 0)) return -1;
-  // Outward area normals of the faces opposite a, b, c, d; the dihedral angle at the edge
-  // shared by faces i and j is pi minus the angle between their normals.
-  const Eigen::Vector3d n[4] = {(c - b).cross(d - b), (d - a).cross(c - a), (b - a).cross(d - a), (c - a).cross(b - a)};
-  double m = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j) m = std::min(m, std::atan2(n[i].cross(n[j]).norm(), -n[i].dot(n[j])));
-  return m * 180.0 / M_PI;
+  // The quality summaries' own formula (geometry/mesh_quality.h), so the optimiser's minimum
+  // is bit for bit the one quality.json reports.
+  return tet_min_dihedral_angle(a, b, c, d);
 }
 
 namespace {

@@ -54,8 +54,9 @@ RegionMesh optimize_tets(const Points& V, const Tets& T, int n_frozen, const Opt
 RegionMesh optimize_halo(const RegionMesh& halo, int n_frozen, const Tris& boundary, const OptimizeOptions& options,
                          double bound_seconds, OptimizeReport& report);
 
-/// The smallest of the six dihedral angles of the tet (a, b, c, d), degrees; -1 if its
-/// signed volume (tet_signed_volume) is not positive.
+/// The smallest of the six dihedral angles of the tet (a, b, c, d), degrees
+/// (geometry's tet_min_dihedral_angle); -1 if its signed volume (tet_signed_volume) is not
+/// positive.
 double tet_min_dihedral(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                         const Eigen::Vector3d& d);
 

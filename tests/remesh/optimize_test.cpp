@@ -109,7 +109,9 @@ TEST(Optimize, MinDihedralMatchesTheGeometryLibrary) {
     const auto a = tet_dihedral_angles(p[0], p[1], p[2], p[3]);
     const double q = tet_min_dihedral(p[0], p[1], p[2], p[3]);
     if (tet_signed_volume(p[0], p[1], p[2], p[3]) > 0) {
-      EXPECT_NEAR(q, *std::min_element(a.begin(), a.end()), 1e-9);
+      // the same function as the quality summaries: equal bit for bit, not only close
+      EXPECT_EQ(q, *std::min_element(a.begin(), a.end()));
+      EXPECT_EQ(q, tet_min_dihedral_angle(p[0], p[1], p[2], p[3]));
     } else {
       EXPECT_EQ(q, -1);
     }

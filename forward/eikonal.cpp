@@ -62,46 +62,23 @@ struct Csr {
 };
 
 /// Node -> incident active tets; an item is 4·t + l with l the node's local index in t.
-/// Rows list their tets in increasing order. Built over a fixed number of contiguous tet
-/// chunks (counted and filled in parallel, each chunk at its own offset in every row), so
-/// the result is the serial one at any thread count.
 Csr node_tets(const Tets& T, const TetMetrics& m, long nv) {
-  constexpr int kChunks = 8;
-  const long nt = T.rows();
-  std::vector<unsigned char> active(nt);
-  tbb::parallel_for(tbb::blocked_range<long>(0, nt), [&](const tbb::blocked_range<long>& r) {
+  std::vector<unsigned char> active(T.rows());
+  tbb::parallel_for(tbb::blocked_range<long>(0, T.rows()), [&](const tbb::blocked_range<long>& r) {
     for (long t = r.begin(); t < r.end(); ++t) active[t] = !m.row(t).hasNaN();
   });
-  auto chunk_begin = [&](int c) { return nt * c / kChunks; };
-  std::vector<std::vector<int>> count(kChunks);  // count[c][i]: items of node i in chunk c
-  tbb::parallel_for(0, kChunks, [&](int c) {
-    count[c].assign(nv, 0);
-    for (long t = chunk_begin(c); t < chunk_begin(c + 1); ++t)
-      if (active[t])
-        for (int k = 0; k < 4; ++k) ++count[c][T(t, k)];
-  });
-  Csr csr;
-  csr.start.assign(nv + 1, 0);
-  for (long i = 0; i < nv; ++i) {
-    long s = csr.start[i];
-    for (int c = 0; c < kChunks; ++c) {
-      const int n = count[c][i];
-      count[c][i] = int(s - csr.start[i]);  // becomes the chunk's offset within the row
-      s += n;
-    }
-    csr.start[i + 1] = s;
-  }
-  csr.items = BigArray<int>(std::size_t(csr.start[nv]));
-  tbb::parallel_for(0, kChunks, [&](int c) {
-    std::vector<int>& at = count[c];
-    for (long t = chunk_begin(c); t < chunk_begin(c + 1); ++t)
-      if (active[t])
-        for (int k = 0; k < 4; ++k) {
-          const int i = T(t, k);
-          csr.items[std::size_t(csr.start[i] + at[i]++)] = int(4 * t + k);
-        }
-  });
-  return csr;
+  Csr c;
+  c.start.assign(nv + 1, 0);
+  for (long t = 0; t < T.rows(); ++t)
+    if (active[t])
+      for (int k = 0; k < 4; ++k) ++c.start[T(t, k) + 1];
+  for (long i = 0; i < nv; ++i) c.start[i + 1] += c.start[i];
+  c.items = BigArray<int>(std::size_t(c.start[nv]));
+  std::vector<long> fill(c.start.begin(), c.start.end() - 1);
+  for (long t = 0; t < T.rows(); ++t)
+    if (active[t])
+      for (int k = 0; k < 4; ++k) c.items[fill[T(t, k)]++] = int(4 * t + k);
+  return c;
 }
 
 /// Per tet, the Gram matrix K = EᵀME of its edges E = [x1−x0, x2−x0, x3−x0] in the metric

@@ -136,6 +136,11 @@ std::string check_region(const RegionMesh& m, const Tris& boundary, const Points
     const double vol = tet_signed_volume(m.V.row(m.T(t, 0)), m.V.row(m.T(t, 1)), m.V.row(m.T(t, 2)), m.V.row(m.T(t, 3)));
     if (!(vol > 0)) return "tet " + std::to_string(t) + " is inverted or flat (volume " + std::to_string(vol) + " mm^3)";
   }
+  std::vector<unsigned char> used(size_t(m.V.rows()), 0);
+  for (long t = 0; t < m.T.rows(); ++t)
+    for (int k = 0; k < 4; ++k) used[size_t(m.T(t, k))] = 1;
+  for (long v = n; v < m.V.rows(); ++v)
+    if (!used[size_t(v)]) return "point " + std::to_string(v) + " is in no tet";
   using Face = std::array<int, 4>; // sorted ids + source (0 tet, 1 boundary)
   std::vector<Face> faces;
   faces.reserve(size_t(4 * m.T.rows() + boundary.rows()));

@@ -198,8 +198,17 @@ bool try_insertion(DynMesh& m, const std::vector<int>& cav, const Eigen::Vector3
   const int pid = int(m.P.size());
   m.P.push_back(p), m.inc.emplace_back();
   const std::vector<Tet> create = cavity_tets(m, cav, pid);
+  // The star must keep every vertex of the cavity: a vertex all of whose tets are in the
+  // cavity would be left in no tet (an unreferenced point in the output).
+  std::vector<int> kept, inside;
+  for (const Tet& c : create) kept.insert(kept.end(), c.begin(), c.begin() + 3);
+  for (int x : cav) inside.insert(inside.end(), m.T[size_t(x)].begin(), m.T[size_t(x)].end());
+  std::sort(kept.begin(), kept.end());
+  std::sort(inside.begin(), inside.end());
+  bool swallows = false;
+  for (int v : inside) swallows = swallows || !std::binary_search(kept.begin(), kept.end(), v);
   for (const Tet& c : create)
-    if (!(m.quality(c) > 0)) {
+    if (swallows || !(m.quality(c) > 0)) {
       m.P.pop_back(), m.inc.pop_back();
       return false;
     }

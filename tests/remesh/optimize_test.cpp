@@ -201,3 +201,17 @@ TEST(Optimize, BoundedRunIsCanonicalAndChecked) {
     EXPECT_TRUE(std::lexicographical_compare(m.T.row(t - 1).data(), m.T.row(t - 1).data() + 4, m.T.row(t).data(), m.T.row(t).data() + 4) ||
                 m.T.row(t - 1) == m.T.row(t));
 }
+
+// A free point in no tet is refused by check_region (the demo's sobol-004 variant had one:
+// an insertion cavity that held a whole vertex star left that vertex in no tet).
+TEST(Optimize, CheckRegionRefusesAPointInNoTet) {
+  const BadBlock bb;
+  const Tris boundary = boundary_faces(bb.T);
+  RegionMesh m;
+  m.V = bb.V, m.T = bb.T;
+  EXPECT_EQ(check_region(m, boundary, bb.V.topRows(bb.n_frozen)), "");
+  m.V.conservativeResize(m.V.rows() + 1, 3);
+  m.V.row(m.V.rows() - 1) = m.V.row(bb.n_frozen);
+  EXPECT_EQ(check_region(m, boundary, bb.V.topRows(bb.n_frozen)),
+            "point " + std::to_string(m.V.rows() - 1) + " is in no tet");
+}

@@ -79,6 +79,9 @@ def check_variant(outer_path, heart_path, variant_path, min_dihedral=12.0):
         assert np.array_equal(v.point_data[name][no:no + nh], h.point_data[name]), name
     # no duplicate points
     assert len(np.unique(P, axis=0)) == len(P), "duplicate points"
+    # every point in some tet (a point in no tet makes the lead-field matrix singular)
+    unused = np.setdiff1d(np.arange(len(P)), np.unique(Tv))
+    assert unused.size == 0, f"{unused.size} point(s) in no tet, first {unused[:3]}"
     vol = signed_volume(P, Tv)
     assert vol.min() > 0, f"inverted or flat tet, volume {vol.min()}"
     # conformity: every face has 1 or 2 users; a face with one user is not a halo face;

@@ -205,13 +205,13 @@ bool try_insertion(DynMesh& m, const std::vector<int>& cav, const Eigen::Vector3
   for (int x : cav) inside.insert(inside.end(), m.T[size_t(x)].begin(), m.T[size_t(x)].end());
   std::sort(kept.begin(), kept.end());
   std::sort(inside.begin(), inside.end());
-  bool swallows = false;
-  for (int v : inside) swallows = swallows || !std::binary_search(kept.begin(), kept.end(), v);
-  for (const Tet& c : create)
-    if (swallows || !(m.quality(c) > 0)) {
-      m.P.pop_back(), m.inc.pop_back();
-      return false;
-    }
+  const bool swallows = std::any_of(inside.begin(), inside.end(),
+                                    [&](int v) { return !std::binary_search(kept.begin(), kept.end(), v); });
+  const bool inverts = std::any_of(create.begin(), create.end(), [&](const Tet& c) { return !(m.quality(c) > 0); });
+  if (swallows || inverts) {
+    m.P.pop_back(), m.inc.pop_back();
+    return false;
+  }
   Journal j;
   j.point = pid, j.new_point = true;
   for (int x : cav) m.kill(x), j.killed.push_back(x);

@@ -8,20 +8,6 @@
 
 namespace ecgtwin {
 
-void tet_gradients(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
-                   const Eigen::Vector3d& x3, Eigen::Matrix<double, 4, 3>& G, double& volume) {
-  Eigen::Matrix3d J;
-  J.col(0) = x1 - x0;
-  J.col(1) = x2 - x0;
-  J.col(2) = x3 - x0;
-  const double det = J.determinant();
-  volume = det / 6.0;
-  // Rows 1..3 of G are the rows of J^{-1}; the gradient of λ0 is minus their sum.
-  const Eigen::Matrix3d Jinv = J.inverse();
-  G.block<3, 3>(1, 0) = Jinv;
-  G.row(0) = -Jinv.colwise().sum();
-}
-
 SparseMatrix assemble_stiffness(const Points& V, const Tets& T, const Tensors& S) {
   const Eigen::Index nt = T.rows();
   std::vector<Eigen::Triplet<double>> trip(static_cast<size_t>(nt) * 16);

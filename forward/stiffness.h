@@ -1,6 +1,7 @@
 #pragma once
 /// P1 finite-element stiffness matrices of tetrahedral meshes.
 #include "geometry/mesh.h"
+#include "geometry/mesh_quality.h"  // tet_gradients
 
 #include <Eigen/Sparse>
 
@@ -15,10 +16,5 @@ using Tensors = Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>;
 /// Throws AlgorithmError naming the tet if one is inverted or degenerate.
 /// Deterministic at any thread count (fixed-order summation).
 SparseMatrix assemble_stiffness(const Points& V, const Tets& T, const Tensors& S);
-
-/// Gradients of the 4 barycentric basis functions of a tet (rows, 1/mm) and its volume
-/// (mm³, signed: positive for positive orientation).
-void tet_gradients(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
-                   const Eigen::Vector3d& x3, Eigen::Matrix<double, 4, 3>& G, double& volume);
 
 } // namespace ecgtwin

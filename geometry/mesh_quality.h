@@ -18,6 +18,11 @@ double tet_signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 /// The six interior dihedral angles (degrees) at the edges 01, 02, 03, 12, 13, 23.
 /// Independent of orientation. A degenerate tet gives 0 or 180 (or NaN if a face has zero
 /// area).
+/// Gradients of the 4 barycentric (P1) basis functions of a tet (rows, 1/mm) and its volume
+/// (mm³, signed: positive for positive orientation).
+void tet_gradients(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                   const Eigen::Vector3d& x3, Eigen::Matrix<double, 4, 3>& G, double& volume);
+
 std::array<double, 6> tet_dihedral_angles(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                           const Eigen::Vector3d& c, const Eigen::Vector3d& d);
 

@@ -2,6 +2,7 @@
 
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
+#include "geometry/mesh_quality.h"
 
 #include <Eigen/Dense>
 #include <Eigen/IterativeLinearSolvers>
@@ -43,14 +44,11 @@ Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, 
   std::vector<Eigen::Matrix4d> K(static_cast<size_t>(nt));
   std::vector<int> start(size_t(nv) + 1, 0), inc(size_t(nt) * 4);
   for (long t = 0; t < nt; ++t) {
-    Eigen::Matrix3d J;
-    const Eigen::Vector3d p0 = m.V.row(m.T(t, 0)).transpose();
-    for (int k = 0; k < 3; ++k) J.col(k) = m.V.row(m.T(t, k + 1)).transpose() - p0;
-    if (!(J.determinant() > 0)) throw AlgorithmError("morph: tet " + std::to_string(t) + " is inverted before a solve");
-    const Eigen::Matrix3d Jit = J.inverse().transpose();
     Eigen::Matrix<double, 4, 3> G;
-    G.row(1) = Jit.col(0).transpose(), G.row(2) = Jit.col(1).transpose(), G.row(3) = Jit.col(2).transpose();
-    G.row(0) = -(G.row(1) + G.row(2) + G.row(3));
+    double vol = 0;
+    tet_gradients(m.V.row(m.T(t, 0)).transpose(), m.V.row(m.T(t, 1)).transpose(), m.V.row(m.T(t, 2)).transpose(),
+                  m.V.row(m.T(t, 3)).transpose(), G, vol);
+    if (!(vol > 0)) throw AlgorithmError("morph: tet " + std::to_string(t) + " is inverted before a solve");
     K[size_t(t)] = G * G.transpose();  // vol * (1 / vol) * G G^T
     for (int k = 0; k < 4; ++k) ++start[size_t(m.T(t, k)) + 1];
   }

@@ -7,6 +7,9 @@
 #include <Eigen/Dense>
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <chrono>
@@ -18,7 +21,8 @@
 namespace ecgtwin {
 
 namespace {
-constexpr char kMagic[] = "ECGTWIN-HALOREF1";  // 16 bytes, no terminator written
+constexpr char kMagic[] = "ECGTWIN-HALOREF1";   // version 1 (read only); 16 bytes, no terminator written
+constexpr char kMagic2[] = "ECGTWIN-HALOREF2";  // version 2
 
 double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -38,18 +42,25 @@ Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, 
   const long nfree = m.V.rows() - nb;
   Points U = Points::Zero(nfree, 3);
   if (nfree == 0) return U;
-  // Element matrices, then rows assembled point by point over the incident tets (in tet order:
-  // deterministic) into CSR.
+  // Element matrices (in parallel: each tet's own), then rows assembled point by point over
+  // the incident tets (in tet order: deterministic; rows in parallel, each row's sums in the
+  // same order at any thread count) into CSR.
   const long nt = m.T.rows(), nv = m.V.rows();
   std::vector<Eigen::Matrix4d> K(static_cast<size_t>(nt));
+  std::vector<char> inverted(static_cast<size_t>(nt), 0);
+  tbb::parallel_for(tbb::blocked_range<long>(0, nt, 4096), [&](const tbb::blocked_range<long>& range) {
+    for (long t = range.begin(); t < range.end(); ++t) {
+      Eigen::Matrix<double, 4, 3> G;
+      double vol = 0;
+      tet_gradients(m.V.row(m.T(t, 0)).transpose(), m.V.row(m.T(t, 1)).transpose(), m.V.row(m.T(t, 2)).transpose(),
+                    m.V.row(m.T(t, 3)).transpose(), G, vol);
+      inverted[size_t(t)] = !(vol > 0);
+      K[size_t(t)] = G * G.transpose();  // vol * (1 / vol) * G G^T
+    }
+  });
   std::vector<int> start(size_t(nv) + 1, 0), inc(size_t(nt) * 4);
   for (long t = 0; t < nt; ++t) {
-    Eigen::Matrix<double, 4, 3> G;
-    double vol = 0;
-    tet_gradients(m.V.row(m.T(t, 0)).transpose(), m.V.row(m.T(t, 1)).transpose(), m.V.row(m.T(t, 2)).transpose(),
-                  m.V.row(m.T(t, 3)).transpose(), G, vol);
-    if (!(vol > 0)) throw AlgorithmError("morph: tet " + std::to_string(t) + " is inverted before a solve");
-    K[size_t(t)] = G * G.transpose();  // vol * (1 / vol) * G G^T
+    if (inverted[size_t(t)]) throw AlgorithmError("morph: tet " + std::to_string(t) + " is inverted before a solve");
     for (int k = 0; k < 4; ++k) ++start[size_t(m.T(t, k)) + 1];
   }
   for (long v = 0; v < nv; ++v) start[size_t(v) + 1] += start[size_t(v)];
@@ -58,38 +69,47 @@ Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, 
     for (long t = 0; t < nt; ++t)
       for (int k = 0; k < 4; ++k) inc[size_t(fill[size_t(m.T(t, k))]++)] = int(t);
   }
-  std::vector<int> outer(size_t(nfree) + 1, 0), inner, cols;
-  std::vector<double> values;
-  inner.reserve(size_t(nfree) * 16), values.reserve(size_t(nfree) * 16);
+  // The free neighbours (columns) of each free point, sorted.
+  std::vector<std::vector<int>> row_cols(static_cast<size_t>(nfree));
+  tbb::parallel_for(tbb::blocked_range<long>(0, nfree, 1024), [&](const tbb::blocked_range<long>& range) {
+    for (long i = range.begin(); i < range.end(); ++i) {
+      const int v = int(nb + i);
+      std::vector<int>& cols = row_cols[size_t(i)];
+      for (int e = start[size_t(v)]; e < start[size_t(v) + 1]; ++e)
+        for (int k = 0; k < 4; ++k)
+          if (m.T(inc[size_t(e)], k) >= nb) cols.push_back(m.T(inc[size_t(e)], k) - int(nb));
+      std::sort(cols.begin(), cols.end());
+      cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
+    }
+  });
+  std::vector<int> outer(size_t(nfree) + 1, 0);
+  for (long i = 0; i < nfree; ++i) outer[size_t(i) + 1] = outer[size_t(i)] + int(row_cols[size_t(i)].size());
+  std::vector<int> inner(size_t(outer.back()));
+  std::vector<double> values(size_t(outer.back()), 0.0);
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nfree, 3);
-  for (long i = 0; i < nfree; ++i) {
-    const int v = int(nb + i);
-    cols.clear();
-    for (int e = start[size_t(v)]; e < start[size_t(v) + 1]; ++e)
-      for (int k = 0; k < 4; ++k)
-        if (m.T(inc[size_t(e)], k) >= nb) cols.push_back(m.T(inc[size_t(e)], k) - int(nb));
-    std::sort(cols.begin(), cols.end());
-    cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
-    const size_t base = inner.size();
-    inner.insert(inner.end(), cols.begin(), cols.end());
-    values.resize(inner.size(), 0.0);
-    for (int e = start[size_t(v)]; e < start[size_t(v) + 1]; ++e) {
-      const int t = inc[size_t(e)];
-      int a = 0;
-      while (m.T(t, a) != v) ++a;
-      for (int b = 0; b < 4; ++b) {
-        const int vb = m.T(t, b);
-        const double k = K[size_t(t)](a, b);
-        if (vb >= nb) {
-          const auto c = std::lower_bound(cols.begin(), cols.end(), vb - int(nb)) - cols.begin();
-          values[base + size_t(c)] += k;
-        } else if (vb >= ns) {
-          rhs.row(i) -= k * ub.row(vb - ns);
+  tbb::parallel_for(tbb::blocked_range<long>(0, nfree, 1024), [&](const tbb::blocked_range<long>& range) {
+    for (long i = range.begin(); i < range.end(); ++i) {
+      const int v = int(nb + i);
+      const std::vector<int>& cols = row_cols[size_t(i)];
+      const size_t base = size_t(outer[size_t(i)]);
+      std::copy(cols.begin(), cols.end(), inner.begin() + long(base));
+      for (int e = start[size_t(v)]; e < start[size_t(v) + 1]; ++e) {
+        const int t = inc[size_t(e)];
+        int a = 0;
+        while (m.T(t, a) != v) ++a;
+        for (int b = 0; b < 4; ++b) {
+          const int vb = m.T(t, b);
+          const double k = K[size_t(t)](a, b);
+          if (vb >= nb) {
+            const auto c = std::lower_bound(cols.begin(), cols.end(), vb - int(nb)) - cols.begin();
+            values[base + size_t(c)] += k;
+          } else if (vb >= ns) {
+            rhs.row(i) -= k * ub.row(vb - ns);
+          }
         }
       }
     }
-    outer[size_t(i) + 1] = int(inner.size());
-  }
+  });
   const Eigen::SparseMatrix<double, Eigen::RowMajor> A = Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>>(
       nfree, nfree, long(values.size()), outer.data(), inner.data(), values.data());
   r.seconds_matrix += since(t0);
@@ -109,51 +129,71 @@ Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, 
   return U;
 }
 
-// The smallest min dihedral angle over the tets (-1 if one is inverted or flat).
+// The smallest min dihedral angle over the tets (-1 if one is inverted or flat); in parallel
+// (a minimum: the same at any thread count).
 double min_dihedral(const RegionMesh& m) {
-  double q = 180;
-  for (long t = 0; t < m.T.rows(); ++t) {
-    const double d = tet_min_dihedral(m.V.row(m.T(t, 0)).transpose(), m.V.row(m.T(t, 1)).transpose(),
-                                      m.V.row(m.T(t, 2)).transpose(), m.V.row(m.T(t, 3)).transpose());
-    if (d < q) q = d;
-    if (q < 0) break;
-  }
-  return q;
+  return tbb::parallel_reduce(
+      tbb::blocked_range<long>(0, m.T.rows(), 4096), 180.0,
+      [&](const tbb::blocked_range<long>& range, double q) {
+        for (long t = range.begin(); t < range.end(); ++t)
+          q = std::min(q, tet_min_dihedral(m.V.row(m.T(t, 0)).transpose(), m.V.row(m.T(t, 1)).transpose(),
+                                           m.V.row(m.T(t, 2)).transpose(), m.V.row(m.T(t, 3)).transpose()));
+        return q;
+      },
+      [](double a, double b) { return std::min(a, b); });
 }
 } // namespace
 
 void write_reference(const std::string& path, const HaloReference& ref) {
   write_atomically(path, [&](std::ostream& os) {
-    os.write(kMagic, 16);
-    const std::int64_t n[4] = {ref.boundary_points.size(), ref.heart_points.size(), ref.mesh.V.rows(), ref.mesh.T.rows()};
-    put(os, n, 4);
+    os.write(kMagic2, 16);
+    const std::int64_t n[6] = {ref.boundary_points.size(), ref.heart_points.size(), ref.mesh.V.rows(), ref.mesh.T.rows(),
+                               ref.heart_tags.size(), ref.heart_triangles.rows()};
+    put(os, n, 6);
     put(os, ref.boundary_points.data(), size_t(n[0]));
     put(os, ref.heart_points.data(), size_t(n[1]));
     put(os, ref.mesh.V.data(), size_t(n[2]) * 3);
     put(os, ref.mesh.T.data(), size_t(n[3]) * 4);
+    put(os, ref.heart_tags.data(), size_t(n[4]));
+    put(os, ref.heart_triangles.data(), size_t(n[5]) * 3);
   });
 }
 
 HaloReference read_reference(const std::string& path) {
   const std::string s = read_file(path);
-  std::int64_t n[4] = {0, 0, 0, 0};
-  if (s.size() < 16 + sizeof n || std::memcmp(s.data(), kMagic, 16) != 0)
-    throw FormatError(path, "not a halo reference file (expected the header " + std::string(kMagic) + ")");
-  std::memcpy(n, s.data() + 16, sizeof n);
-  const bool sane = n[0] > 0 && n[1] > 0 && n[2] >= n[0] + n[1] && n[3] > 0 && n[2] < (1ll << 31) && n[3] < (1ll << 31);
-  const size_t want = 16 + sizeof n + size_t(n[0] + n[1]) * 4 + size_t(n[2]) * 24 + size_t(n[3]) * 16;
+  // Version 2 has two more counts (heart tags, heart triangles) and their arrays at the end.
+  const bool v2 = s.size() >= 16 && std::memcmp(s.data(), kMagic2, 16) == 0;
+  std::int64_t n[6] = {0, 0, 0, 0, 0, 0};
+  const size_t header = 16 + sizeof(std::int64_t) * (v2 ? 6 : 4);
+  if (s.size() < header || (!v2 && std::memcmp(s.data(), kMagic, 16) != 0))
+    throw FormatError(path, "not a halo reference file (expected the header " + std::string(kMagic2) + " or " + std::string(kMagic) + ")");
+  std::memcpy(n, s.data() + 16, header - 16);
+  const bool sane = n[0] > 0 && n[1] > 0 && n[2] >= n[0] + n[1] && n[3] > 0 && n[2] < (1ll << 31) && n[3] < (1ll << 31) &&
+                    n[4] >= 0 && n[5] >= 0 && n[4] < (1ll << 20) && n[5] < (1ll << 31);
+  const size_t want = header + size_t(n[0] + n[1]) * 4 + size_t(n[2]) * 24 + size_t(n[3]) * 16 + size_t(n[4]) * 4 + size_t(n[5]) * 12;
   if (!sane || s.size() != want)
     throw FormatError(path, "halo reference has inconsistent counts or size (" + std::to_string(s.size()) + " bytes)");
   HaloReference r;
   r.boundary_points.resize(n[0]), r.heart_points.resize(n[1]);
   r.mesh.V.resize(n[2], 3), r.mesh.T.resize(n[3], 4);
-  const char* p = s.data() + 16 + sizeof n;
+  r.heart_tags.resize(n[4]), r.heart_triangles.resize(n[5], 3);
+  const char* p = s.data() + header;
   std::memcpy(r.boundary_points.data(), p, size_t(n[0]) * 4), p += size_t(n[0]) * 4;
   std::memcpy(r.heart_points.data(), p, size_t(n[1]) * 4), p += size_t(n[1]) * 4;
   std::memcpy(r.mesh.V.data(), p, size_t(n[2]) * 24), p += size_t(n[2]) * 24;
-  std::memcpy(r.mesh.T.data(), p, size_t(n[3]) * 16);
+  std::memcpy(r.mesh.T.data(), p, size_t(n[3]) * 16), p += size_t(n[3]) * 16;
+  std::memcpy(r.heart_tags.data(), p, size_t(n[4]) * 4), p += size_t(n[4]) * 4;
+  std::memcpy(r.heart_triangles.data(), p, size_t(n[5]) * 12);
   if (r.mesh.T.minCoeff() < 0 || r.mesh.T.maxCoeff() >= n[2]) throw FormatError(path, "halo reference tet refers to a point out of range");
   if (!r.mesh.V.allFinite()) throw FormatError(path, "halo reference has a non-finite point");
+  // The heart triangles must use exactly the heart surface points listed.
+  if (n[5] > 0) {
+    std::vector<int> used(r.heart_triangles.data(), r.heart_triangles.data() + n[5] * 3);
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
+    if (long(used.size()) != n[1] || !std::equal(used.begin(), used.end(), r.heart_points.data()))
+      throw FormatError(path, "halo reference's heart triangles do not use exactly its heart surface points");
+  }
   return r;
 }
 
@@ -210,15 +250,17 @@ RegionMesh morph_halo(const HaloReference& ref, const Points& heart_surface, con
       OptimizeReport rep;
       OptimizeOptions so = o.optimize;
       if (o.step_target_deg > 0) so.target_deg = std::min(so.target_deg, o.step_target_deg);
-      cur = optimize_halo(cur, int(nb), boundary, so, o.optimize_seconds, rep);
+      cur = optimize_halo(cur, int(nb), boundary, so, o.optimize_seconds, rep, false);  // checked once, at the end
       r.optimizer_insertions += rep.insertions;
       r.seconds_optimize += since(t);
     }
   }
-  Points fixed(nb, 3);
-  fixed << ref.mesh.V.topRows(ns), heart_surface;
-  const std::string bad = check_region(cur, boundary, fixed);
-  if (!bad.empty()) throw AlgorithmError("morph: the morphed halo does not conform to the boundary: " + bad);
+  if (o.check) {
+    Points fixed(nb, 3);
+    fixed << ref.mesh.V.topRows(ns), heart_surface;
+    const std::string bad = check_region(cur, boundary, fixed);
+    if (!bad.empty()) throw AlgorithmError("morph: the morphed halo does not conform to the boundary: " + bad);
+  }
   r.seconds = since(t0);
   return cur;
 }

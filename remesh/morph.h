@@ -26,11 +26,16 @@ struct HaloReference {
   Eigen::VectorXi boundary_points;  ///< ns outer ids
   Eigen::VectorXi heart_points;     ///< nh heart ids, ascending
   RegionMesh mesh;                  ///< mm; tets positively oriented
+  /// The heart surface (heart ids, boundary_of order) and the heart tissues' tags (ascending)
+  /// it was taken for, so that remesh need not extract it again; empty in a version-1 file.
+  Tris heart_triangles;
+  Eigen::VectorXi heart_tags;
 };
 
-/// Binary file (little-endian): "ECGTWIN-HALOREF1", int64 ns, nh, #V, #T, int32 outer ids (ns),
-/// int32 heart ids (nh), float64 points (#V by 3, row-major), int32 tets (#T by 4).
-/// Written atomically.
+/// Binary file (little-endian): "ECGTWIN-HALOREF2", int64 ns, nh, #V, #T, #tags, #triangles,
+/// int32 outer ids (ns), int32 heart ids (nh), float64 points (#V by 3, row-major), int32
+/// tets (#T by 4), int32 heart tags, int32 heart triangles (by 3). Written atomically.
+/// Version 1 ("ECGTWIN-HALOREF1", without the counts, tags and triangles) is still read.
 void write_reference(const std::string& path, const HaloReference& ref);
 /// FormatError/IoError naming the file if it is not such a file or is inconsistent.
 HaloReference read_reference(const std::string& path);
@@ -48,6 +53,9 @@ struct MorphOptions {
   /// optimize_seconds each (child process). The caller runs the final optimisation.
   OptimizeOptions optimize;
   double optimize_seconds = 120;
+  /// check_region the result (AlgorithmError if it does not conform); remesh turns it off
+  /// when its own final optimiser run checks the same mesh.
+  bool check = true;
 };
 
 /// What the morph did, for quality.json.
@@ -64,7 +72,7 @@ struct MorphReport {
 /// Deforms `ref` so that its heart surface points (local ns..ns+nh) are at `heart_surface`
 /// (nh by 3, bit for bit at the end) and its halo boundary points stay. Returns a region mesh
 /// with the reference's local point layout (frozen points first), checked against `boundary`
-/// (local ids) by check_region. Throws AlgorithmError "morph: ..." if the step budget runs out
+/// (local ids) by check_region if options.check. Throws AlgorithmError "morph: ..." if the step budget runs out
 /// before the whole displacement is applied, a solve fails, or the result does not conform.
 RegionMesh morph_halo(const HaloReference& ref, const Points& heart_surface, const Tris& boundary,
                       const MorphOptions& options, MorphReport& report);

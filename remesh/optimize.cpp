@@ -4,7 +4,6 @@
 
 #include "geometry/errors.h"
 #include "geometry/mesh_quality.h"
-#include "remesh/bounded.h"
 #include "remesh/optimize_mesh.h"
 
 #include <algorithm>
@@ -108,19 +107,17 @@ RegionMesh optimize_tets(const Points& V, const Tets& T, int n_frozen, const Opt
 }
 
 RegionMesh optimize_halo(const RegionMesh& halo, int n_frozen, const Tris& boundary, const OptimizeOptions& o,
-                         double bound_seconds, OptimizeReport& report) {
-  const std::string bytes = run_bounded("optimizer", bound_seconds, [&] {
-    OptimizeReport rep;
-    const RegionMesh m = optimize_tets(halo.V, halo.T, n_frozen, o, rep);
-    std::string s(reinterpret_cast<const char*>(&rep), sizeof rep);
-    return s + pack(m);
-  });
-  if (bytes.size() < sizeof(OptimizeReport)) throw AlgorithmError("optimizer: result truncated");
-  std::memcpy(&report, bytes.data(), sizeof report);
-  RegionMesh m = unpack(bytes.substr(sizeof(OptimizeReport)));
+                         double bound_seconds, OptimizeReport& report, bool check) {
+  // In this process (no fork, no packing of the mesh through a pipe): the optimiser is our
+  // own code and stops starting passes after its cooperative bound.
+  OptimizeOptions bounded = o;
+  if (bound_seconds > 0) bounded.seconds = o.seconds > 0 ? std::min(o.seconds, bound_seconds) : bound_seconds;
+  RegionMesh m = optimize_tets(halo.V, halo.T, n_frozen, bounded, report);
   canonicalize(m, n_frozen);
-  const std::string bad = check_region(m, boundary, halo.V.topRows(n_frozen));
-  if (!bad.empty()) throw AlgorithmError("optimizer result does not conform to the boundary: " + bad);
+  if (check) {
+    const std::string bad = check_region(m, boundary, halo.V.topRows(n_frozen));
+    if (!bad.empty()) throw AlgorithmError("optimizer result does not conform to the boundary: " + bad);
+  }
   return m;
 }
 

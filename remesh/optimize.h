@@ -48,11 +48,12 @@ struct OptimizeReport {
 RegionMesh optimize_tets(const Points& V, const Tets& T, int n_frozen, const OptimizeOptions& options,
                          OptimizeReport& report);
 
-/// optimize_tets in a child process bounded by `bound_seconds` (run_bounded: a timeout or
-/// crash is an AlgorithmError), canonicalised and checked against `boundary` by
-/// check_region (AlgorithmError if it does not conform).
+/// optimize_tets in this process with the cooperative time bound `bound_seconds` (> 0: no
+/// new pass is started after it, so a run that long depends on the machine's speed; the
+/// options' own `seconds` if smaller), canonicalised, and (if `check`) checked against
+/// `boundary` by check_region (AlgorithmError if it does not conform).
 RegionMesh optimize_halo(const RegionMesh& halo, int n_frozen, const Tris& boundary, const OptimizeOptions& options,
-                         double bound_seconds, OptimizeReport& report);
+                         double bound_seconds, OptimizeReport& report, bool check = true);
 
 /// The smallest of the six dihedral angles of the tet (a, b, c, d), degrees
 /// (geometry's tet_min_dihedral_angle); -1 if its signed volume (tet_signed_volume) is not

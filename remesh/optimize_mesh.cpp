@@ -4,6 +4,9 @@
 
 #include "geometry/mesh_quality.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <limits>
 
@@ -15,8 +18,18 @@ DynMesh::DynMesh(const Points& V, const Tets& TT, int nf) : n_frozen(nf) {
   P.resize(size_t(V.rows()));
   for (long v = 0; v < V.rows(); ++v) P[size_t(v)] = V.row(v).transpose();
   inc.resize(P.size());
-  T.reserve(size_t(TT.rows()) * 2);
-  for (long t = 0; t < TT.rows(); ++t) add({TT(t, 0), TT(t, 1), TT(t, 2), TT(t, 3)});
+  // As add() for each tet in order; the qualities in parallel (each tet's own).
+  const size_t n = size_t(TT.rows());
+  T.reserve(2 * n), q.reserve(2 * n), alive.reserve(2 * n);
+  T.resize(n), q.resize(n), alive.assign(n, 1);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& range) {
+    for (size_t t = range.begin(); t < range.end(); ++t) {
+      T[t] = {TT(long(t), 0), TT(long(t), 1), TT(long(t), 2), TT(long(t), 3)};
+      q[t] = quality(T[t]);
+    }
+  });
+  for (size_t t = 0; t < n; ++t)
+    for (int v : T[t]) inc[size_t(v)].push_back(int(t));
 }
 
 double DynMesh::quality(const Tet& t) const {

@@ -4,6 +4,7 @@
 #include "geometry/errors.h"
 
 #include <chrono>
+#include <memory>
 #include <cstring>
 
 namespace ecgtwin {
@@ -19,49 +20,6 @@ double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-// Concatenates two meshes' arrays; an array missing on one side is zero there.
-void merge_arrays(DataArrays& out, const DataArrays& a, long na, const DataArrays& b, long nb) {
-  for (const auto* side : {&a, &b})
-    for (const auto& [name, arr] : *side) {
-      if (out.count(name)) continue;
-      const auto ia = a.find(name), ib = b.find(name);
-      const long cols = arr.cols();
-      if ((ia != a.end() && ia->second.cols() != cols) || (ib != b.end() && ib->second.cols() != cols))
-        throw UsageError("remesh: data array \"" + name + "\" has different component counts in the outer part and the heart");
-      DataArray m = DataArray::Zero(na + nb, cols);
-      if (ia != a.end()) m.topRows(na) = ia->second;
-      if (ib != b.end()) m.bottomRows(nb) = ib->second;
-      out[name] = m;
-    }
-}
-
-// Appends points and tets (ids into the extended point array) with tag `tag` to `m`;
-// fibres/sheets (if m has them) and every cell/point data array are extended with zeros.
-void append_region(TetMesh& m, const Points& new_points, const Tets& new_tets, int tag) {
-  const long nv = m.V.rows(), nt = m.T.rows();
-  Points V(nv + new_points.rows(), 3);
-  V << m.V, new_points;
-  m.V = V;
-  Tets T(nt + new_tets.rows(), 4);
-  T << m.T, new_tets;
-  m.T = T;
-  Eigen::VectorXi tg(nt + new_tets.rows());
-  tg << m.tag, Eigen::VectorXi::Constant(new_tets.rows(), tag);
-  m.tag = tg;
-  for (Vectors* f : {&m.fibre, &m.sheet})
-    if (f->rows() == nt) f->conservativeResize(nt + new_tets.rows(), 3), f->bottomRows(new_tets.rows()).setZero();
-  for (auto& [name, a] : m.point_data) a.conservativeResize(V.rows(), a.cols()), a.bottomRows(new_points.rows()).setZero();
-  for (auto& [name, a] : m.cell_data) a.conservativeResize(T.rows(), a.cols()), a.bottomRows(new_tets.rows()).setZero();
-}
-
-Vectors merge_vectors(const Vectors& a, long na, const Vectors& b, long nb) {
-  if (a.rows() == 0 && b.rows() == 0) return {};
-  Vectors v = Vectors::Zero(na + nb, 3);
-  if (a.rows() == na) v.topRows(na) = a;
-  if (b.rows() == nb) v.bottomRows(nb) = b;
-  return v;
-}
-
 // The boundary of the halo region in local ids: the halo boundary's points (outer ids), then
 // the heart surface's (heart ids, ascending).
 struct Frame {
@@ -71,9 +29,10 @@ struct Frame {
   Points P;
 };
 
-Frame make_frame(const HaloDir& halo, const TetMesh& heart, const TagTable& table) {
+// `heart_triangles`: the heart surface if known (the reference's), else computed.
+Frame make_frame(const HaloDir& halo, const TetMesh& heart, const TagTable& table, const Tris* heart_triangles = nullptr) {
   Frame f;
-  f.hF = heart_surface(heart, table);
+  f.hF = heart_triangles ? *heart_triangles : heart_surface(heart, table);
   f.ns = halo.boundary_points.size();
   f.heart_local.assign(size_t(heart.V.rows()), -1);
   for (long e = 0; e < f.hF.rows(); ++e)
@@ -94,10 +53,9 @@ Frame make_frame(const HaloDir& halo, const TetMesh& heart, const TagTable& tabl
   return f;
 }
 
-// The reference of the halo folder, checked against this halo's boundary and unmoved heart
+// Checks the reference of the halo folder against this halo's boundary and unmoved heart
 // (FormatError naming the reference file).
-HaloReference load_reference(const HaloDir& halo, const Frame& f) {
-  HaloReference ref = read_reference(halo.reference);
+void check_reference(const HaloReference& ref, const HaloDir& halo, const Frame& f) {
   const std::string& p = halo.reference;
   if (ref.boundary_points.size() != f.ns || ref.boundary_points != halo.boundary_points)
     throw FormatError(p, "the reference's " + std::to_string(ref.boundary_points.size()) + " halo boundary points are not the halo's " +
@@ -111,20 +69,22 @@ HaloReference load_reference(const HaloDir& halo, const Frame& f) {
       throw FormatError(p, "reference point " + std::to_string(i) + " is not the halo folder's " +
                            (i < f.ns ? "boundary point" : "unmoved heart point") + " bit for bit");
   }
-  return ref;
 }
 
 // The halo mesh within the frame's boundary: the morph and/or Gmsh (+ CGAL), each + the
 // optimiser; the best kept; AlgorithmError below the floor.
-RegionMesh mesh_halo(const HaloDir& halo, const TetMesh& heart, const RemeshOptions& o, const Frame& f, RemeshReport& r) {
+// `ref`: the folder's reference (read by the caller), or null.
+RegionMesh mesh_halo(const HaloDir& halo, const TetMesh& heart, const RemeshOptions& o, const Frame& f, RemeshReport& r,
+                     const HaloReference* ref = nullptr) {
   const long nb = f.nb;
   const Tris& boundary = f.boundary;
   auto alg_name = [](int a) { return std::string(a == 10 ? "hxt" : a == 1 ? "delaunay" : "algorithm " + std::to_string(a)); };
   auto t = std::chrono::steady_clock::now();
   // The optimiser on a candidate mesh (in place, with its name and minimum angle), kept if
   // it does not lower the minimum dihedral angle (it cannot, by construction).
-  auto optimize = [&](RegionMesh& mesh, double& min_deg, std::string& name) {
-    if (!(o.optimize.target_deg > 0)) return;
+  auto optimize = [&](RegionMesh& mesh, double& min_deg, std::string& name, QualitySummary* kept = nullptr) {
+    if (!(o.optimize.target_deg > 0)) return false;
+    bool better = false;
     const auto t1 = std::chrono::steady_clock::now();
     RemeshCandidate cand = named(name + " + optimize");
     cand.optimized = true;
@@ -132,28 +92,33 @@ RegionMesh mesh_halo(const HaloDir& halo, const TetMesh& heart, const RemeshOpti
       RegionMesh x = optimize_halo(mesh, int(nb), boundary, o.optimize, o.optimize_seconds, cand.optimizer);
       const QualitySummary q = summarize_quality(tet_quality(x.V, x.T));
       cand.tets = x.T.rows(), cand.min_dihedral = q.min_dihedral;
-      if (q.min_dihedral >= min_deg) mesh = std::move(x), min_deg = q.min_dihedral, name = cand.name;
+      if (q.min_dihedral >= min_deg) {
+        mesh = std::move(x), min_deg = q.min_dihedral, name = cand.name, better = true;
+        if (kept) *kept = q;
+      }
     } catch (const AlgorithmError& e) {
       cand.note = e.what();
     }
     cand.seconds = since(t1);
     r.seconds_optimize += since(t1);
     r.candidates.push_back(cand);
+    return better;
   };
   // The morph first (if asked for, or automatic with a reference): kept if it reaches the floor.
   const bool morph = o.initial == InitialMesh::morph || (o.initial == InitialMesh::automatic && !halo.reference.empty());
   std::string fallback;
   if (morph) {
-    if (halo.reference.empty())
+    if (halo.reference.empty() || !ref)
       throw UsageError("remesh: --initial morph needs a halo folder with a reference mesh (ecgtwin halo without --no-reference): " + halo.json_path);
-    const HaloReference ref = load_reference(halo, f);
+    check_reference(*ref, halo, f);
     r.morphed = true;
     MorphOptions mo = o.morph;
     mo.optimize = o.optimize, mo.optimize_seconds = o.optimize_seconds;
+    mo.check = !(o.optimize.target_deg > 0);  // the final optimiser run checks the result instead
     RemeshCandidate cand = named("morph");
     RegionMesh m;
     try {
-      m = morph_halo(ref, f.P.bottomRows(f.nh), boundary, mo, r.morph);
+      m = morph_halo(*ref, f.P.bottomRows(f.nh), boundary, mo, r.morph);
       r.gmsh = summarize_quality(tet_quality(m.V, m.T));  // the initial mesh's quality
       cand.tets = m.T.rows(), cand.min_dihedral = r.gmsh.min_dihedral;
     } catch (const AlgorithmError& e) {
@@ -164,13 +129,19 @@ RegionMesh mesh_halo(const HaloDir& halo, const TetMesh& heart, const RemeshOpti
     if (cand.note.empty()) {
       double m_min = cand.min_dihedral;
       std::string m_name = cand.name;
-      optimize(m, m_min, m_name);
-      if (m_min >= o.min_dihedral) {
+      r.final = r.gmsh;
+      std::string bad;
+      if (!optimize(m, m_min, m_name, &r.final) && !mo.check)
+        bad = check_region(m, boundary, f.P);  // the optimiser's result was not kept: the morph's own mesh is checked here
+      if (!bad.empty()) {
+        fallback = "morph failed: the morphed halo does not conform to the boundary: " + bad;
+      } else if (m_min >= o.min_dihedral) {
         r.method = m_name;
         r.gmsh_tets = cand.tets;
         return m;
+      } else {
+        fallback = "morph reached " + std::to_string(m_min) + " deg, below --min-dihedral";
       }
-      fallback = "morph reached " + std::to_string(m_min) + " deg, below --min-dihedral";
     } else {
       fallback = "morph failed: " + cand.note;
     }
@@ -239,55 +210,104 @@ RegionMesh mesh_halo(const HaloDir& halo, const TetMesh& heart, const RemeshOpti
                          ")" + (fallback.empty() ? "" : "; " + fallback) + "; nothing written");
   }
   if (!fallback.empty()) r.method += " (" + fallback + ")";
+  r.final = summarize_quality(tet_quality(best.V, best.T));
   return best;
 }
-} // namespace
 
-TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable& table,
-                       const RemeshOptions& o, RemeshReport& r) {
+// The assembled model [outer | heart | halo]: `outer`'s arrays are grown in place (one
+// reallocation each; when `outer` was moved in, the outer part is not copied).
+TetMesh assemble(TetMesh outer, const TetMesh& heart, const RegionMesh& best, const Frame& f, const HaloDir& halo) {
+  const long no = outer.V.rows(), nho = heart.V.rows(), nto = outer.T.rows(), nth = heart.T.rows();
+  const long nnew = best.V.rows() - f.nb, nht = best.T.rows(), nv = no + nho + nnew, nt = nto + nth + nht;
+  for (const auto& [a, b] : {std::pair{&outer.point_data, &heart.point_data}, std::pair{&outer.cell_data, &heart.cell_data}})
+    for (const auto& [name, arr] : *b)
+      if (a->count(name) && a->at(name).cols() != arr.cols())
+        throw UsageError("remesh: data array \"" + name + "\" has different component counts in the outer part and the heart");
+  TetMesh m = std::move(outer);
+  std::vector<int> id(size_t(best.V.rows()));
+  for (long i = 0; i < f.ns; ++i) id[size_t(i)] = halo.boundary_points(i);
+  for (long i = 0; i < f.nh; ++i) id[size_t(f.ns + i)] = int(no) + f.hpts[size_t(i)];
+  for (long i = f.nb; i < best.V.rows(); ++i) id[size_t(i)] = int(no + nho + i - f.nb);
+  m.V.conservativeResize(nv, 3);
+  m.V.middleRows(no, nho) = heart.V;
+  m.V.bottomRows(nnew) = best.V.bottomRows(nnew);
+  m.T.conservativeResize(nt, 4);
+  m.T.middleRows(nto, nth) = (heart.T.array() + int(no)).matrix();
+  for (long e = 0; e < nht; ++e)
+    for (int k = 0; k < 4; ++k) m.T(nto + nth + e, k) = id[size_t(best.T(e, k))];
+  m.tag.conservativeResize(nt);
+  m.tag.segment(nto, nth) = heart.tag;
+  m.tag.tail(nht).setConstant(halo.halo_tag);
+  // Fibres/sheets: zero where a part has none (none at all if neither has them).
+  for (auto [a, b] : {std::pair{&m.fibre, &heart.fibre}, std::pair{&m.sheet, &heart.sheet}}) {
+    if (a->rows() == 0 && b->rows() == 0) continue;
+    if (a->rows() != nto) *a = Vectors::Zero(nto, 3);
+    a->conservativeResize(nt, 3);
+    if (b->rows() == nth) a->middleRows(nto, nth) = *b;
+    else a->middleRows(nto, nth).setZero();
+    a->bottomRows(nht).setZero();
+  }
+  // Data arrays: the union of both parts' names; zero where a part (and the halo) has none.
+  auto grow = [](DataArrays& a, const DataArrays& b, long na, long nb, long n_new) {
+    for (const auto& [name, arr] : b)
+      if (!a.count(name)) a[name] = DataArray::Zero(na, arr.cols());
+    for (auto& [name, arr] : a) {
+      arr.conservativeResize(na + nb + n_new, arr.cols());
+      const auto ib = b.find(name);
+      if (ib != b.end()) arr.middleRows(na, nb) = ib->second;
+      else arr.middleRows(na, nb).setZero();
+      arr.bottomRows(n_new).setZero();
+    }
+  };
+  grow(m.point_data, heart.point_data, no, nho, nnew);
+  grow(m.cell_data, heart.cell_data, nto, nth, nht);
+  return m;
+}
+
+// remesh_variant; the outer part is moved out of `take_outer` (the halo folder's) if given.
+TetMesh remesh(const HaloDir& halo, TetMesh* take_outer, const TetMesh& heart, const TagTable& table,
+               const RemeshOptions& o, RemeshReport& r) {
   const auto t0 = std::chrono::steady_clock::now();
   if (heart.T.rows() != halo.heart.T.rows() || heart.V.rows() != halo.heart.V.rows() || heart.T != halo.heart.T)
     throw UsageError("remesh: the moved heart does not have the connectivity of the halo's heart.vtu (" +
                      std::to_string(heart.V.rows()) + " points, " + std::to_string(heart.T.rows()) + " tets vs " +
                      std::to_string(halo.heart.V.rows()) + ", " + std::to_string(halo.heart.T.rows()) + ")");
-  const Frame f = make_frame(halo, heart, table);
+  // The reference (morph path); its heart surface is this heart's when the heart has the
+  // tags, and the table the heart tissues, that the reference was made with.
+  std::unique_ptr<HaloReference> ref;
+  const bool morph = o.initial == InitialMesh::morph || (o.initial == InitialMesh::automatic && !halo.reference.empty());
+  if (morph && !halo.reference.empty()) ref = std::make_unique<HaloReference>(read_reference(halo.reference));
+  const std::vector<int> heart_tags = table.of(heart_tissues());
+  const bool known_surface = ref && ref->heart_triangles.rows() > 0 && heart.tag == halo.heart.tag &&
+                             ref->heart_tags.size() == long(heart_tags.size()) && std::equal(heart_tags.begin(), heart_tags.end(), ref->heart_tags.data());
+  const Frame f = make_frame(halo, heart, table, known_surface ? &ref->heart_triangles : nullptr);
   r.minimum_clearance = o.clearance >= 0 ? o.clearance : halo.clearance;
   {
     const ObstacleTree tree(halo.boundary, TagTable{});
     r.clearance = inside_clearance(tree, heart.V, f.hF);
   }
   require_clearance(r.clearance, r.minimum_clearance, "remesh");
-  const RegionMesh best = mesh_halo(halo, heart, o, f, r);
-  const long ns = f.ns, nh = f.nh, nb = f.nb;
-  const std::vector<int>& hpts = f.hpts;
+  const RegionMesh best = mesh_halo(halo, heart, o, f, r, ref.get());
+  ref.reset();
   const auto t_assemble = std::chrono::steady_clock::now();
-  // Assemble.
-  const long no = halo.outer.V.rows(), nho = heart.V.rows(), nto = halo.outer.T.rows(), nth = heart.T.rows();
-  TetMesh m;
-  m.V.resize(no + nho, 3);
-  m.V << halo.outer.V, heart.V;
-  m.T.resize(nto + nth, 4);
-  m.T << halo.outer.T, (heart.T.array() + int(no)).matrix();
-  m.tag.resize(nto + nth);
-  m.tag << halo.outer.tag, heart.tag;
-  m.fibre = merge_vectors(halo.outer.fibre, nto, heart.fibre, nth);
-  m.sheet = merge_vectors(halo.outer.sheet, nto, heart.sheet, nth);
-  merge_arrays(m.point_data, halo.outer.point_data, no, heart.point_data, nho);
-  merge_arrays(m.cell_data, halo.outer.cell_data, nto, heart.cell_data, nth);
-  std::vector<int> id(size_t(best.V.rows()));
-  for (long i = 0; i < ns; ++i) id[size_t(i)] = halo.boundary_points(i);
-  for (long i = 0; i < nh; ++i) id[size_t(ns + i)] = int(no) + hpts[size_t(i)];
-  for (long i = nb; i < best.V.rows(); ++i) id[size_t(i)] = int(no + nho + i - nb);
-  Tets HT(best.T.rows(), 4);
-  for (long e = 0; e < best.T.rows(); ++e)
-    for (int k = 0; k < 4; ++k) HT(e, k) = id[size_t(best.T(e, k))];
-  append_region(m, best.V.bottomRows(best.V.rows() - nb), HT, halo.halo_tag);
-  r.final = summarize_quality(tet_quality(best.V, best.T));
-  r.halo_tets = best.T.rows(), r.halo_points = best.V.rows() - nb;
-  r.outer_points = no, r.heart_points = nho, r.outer_tets = nto, r.heart_tets = nth;
+  TetMesh m = assemble(take_outer ? std::move(*take_outer) : TetMesh(halo.outer), heart, best, f, halo);
+  r.halo_tets = best.T.rows(), r.halo_points = best.V.rows() - f.nb;
+  r.outer_points = m.V.rows() - heart.V.rows() - r.halo_points, r.heart_points = heart.V.rows();
+  r.outer_tets = m.T.rows() - heart.T.rows() - r.halo_tets, r.heart_tets = heart.T.rows();
   r.seconds_assemble = since(t_assemble);
   r.seconds_total = since(t0);
   return m;
+}
+} // namespace
+
+TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable& table,
+                       const RemeshOptions& o, RemeshReport& r) {
+  return remesh(halo, nullptr, heart, table, o, r);
+}
+
+TetMesh remesh_variant(HaloDir&& halo, const TetMesh& heart, const TagTable& table,
+                       const RemeshOptions& o, RemeshReport& r) {
+  return remesh(halo, &halo.outer, heart, table, o, r);
 }
 
 HaloReference make_reference(const HaloDir& halo, const TagTable& table, const RemeshOptions& options, RemeshReport& r) {
@@ -299,7 +319,9 @@ HaloReference make_reference(const HaloDir& halo, const TagTable& table, const R
   ref.mesh = mesh_halo(halo, halo.heart, o, f, r);
   ref.boundary_points = halo.boundary_points;
   ref.heart_points = Eigen::Map<const Eigen::VectorXi>(f.hpts.data(), f.nh);
-  r.final = summarize_quality(tet_quality(ref.mesh.V, ref.mesh.T));
+  ref.heart_triangles = f.hF;
+  const std::vector<int> heart_tags = table.of(heart_tissues());
+  ref.heart_tags = Eigen::Map<const Eigen::VectorXi>(heart_tags.data(), long(heart_tags.size()));
   r.halo_tets = ref.mesh.T.rows(), r.halo_points = ref.mesh.V.rows() - f.nb;
   r.seconds_total = since(t0);
   return ref;

@@ -38,7 +38,7 @@ struct RemeshOptions {
   /// minimum dihedral angle is below this (deg). 0: accept any valid mesh.
   double min_dihedral = 12;
   /// The tet optimiser (remesh/optimize.h) on each Gmsh (or CGAL) mesh; optimize.target_deg
-  /// <= 0: off. Bounded by optimize_seconds (child process).
+  /// <= 0: off. Bounded by optimize_seconds (cooperatively, in this process: remesh/optimize.h).
   OptimizeOptions optimize;
   double optimize_seconds = 120;
 };
@@ -75,6 +75,10 @@ struct RemeshReport {
 /// AlgorithmError if the clearance is too small (before any meshing), meshing fails, or
 /// the best halo mesh is below options.min_dihedral.
 TetMesh remesh_variant(const HaloDir& halo, const TetMesh& heart, const TagTable& table,
+                       const RemeshOptions& options, RemeshReport& report);
+/// The same, taking the halo folder's outer part (10M tets at paper size) into the result
+/// instead of copying it: `halo.outer` is left empty.
+TetMesh remesh_variant(HaloDir&& halo, const TetMesh& heart, const TagTable& table,
                        const RemeshOptions& options, RemeshReport& report);
 
 /// The halo mesh of the unmoved heart (halo.heart) by the Gmsh path of `options` (the

@@ -71,8 +71,10 @@ void attach_reference(const std::string& halo_json, const HaloReference& ref, co
   j["files"]["reference"] = "reference.bin";
   j["reference"] = {{"file", "reference.bin"},
                     {"what", "the halo mesh of the unmoved heart, for `remesh --initial morph` (docs/remesh.md)"},
-                    {"format", "ECGTWIN-HALOREF1: int64 ns, nh, points, tets; int32 outer ids (ns), heart ids (nh); float64 points; int32 tets"},
+                    {"format", "ECGTWIN-HALOREF2: int64 ns, nh, points, tets, heart tags, heart triangles; int32 outer ids (ns), heart ids (nh); "
+                               "float64 points; int32 tets; int32 heart tags; int32 heart surface triangles (heart ids)"},
                     {"boundary_points", ref.boundary_points.size()}, {"heart_surface_points", ref.heart_points.size()},
+                    {"heart_tags", ref.heart_tags.size()}, {"heart_triangles", ref.heart_triangles.rows()},
                     {"points", ref.mesh.V.rows()}, {"tets", ref.mesh.T.rows()}, {"min_dihedral_deg", r.final.min_dihedral},
                     {"method", r.method}, {"seconds", r.seconds_total}};
   write_atomically(halo_json, [&](std::ostream& os) { os << j.dump(2) << '\n'; });

@@ -46,7 +46,7 @@ void verb_remesh(CLI::App& app) {
   sub->add_option("--optimize-target", a->options.optimize.target_deg, "Tet optimiser (flips, smoothing, insertion; boundary frozen): works on the tets below this minimum dihedral angle, deg; 0: off (default 18)");
   sub->add_option("--optimize-passes", a->options.optimize.max_passes, "Tet optimiser: at most this many passes (default 12)");
   sub->add_flag("!--no-insert", a->options.optimize.insert, "Tet optimiser: no point insertion (flips and smoothing only)");
-  sub->add_option("--optimize-seconds", a->options.optimize_seconds, "Time bound of each optimiser run, s (default 120)");
+  sub->add_option("--optimize-seconds", a->options.optimize_seconds, "Time bound of each optimiser run, s: no new pass is started after it (cooperative, in process; default 120)");
   sub->add_option("--gmsh-set", a->gmsh_set, "Set a Gmsh option before meshing, NAME=VALUE (repeatable), e.g. Mesh.OptimizeNetgen=1");
   add_tags(sub, *c);
   add_output(sub, *c, "Output assembled model (.vtu, .elem/.pts (+.lon), .vtk, .msh, .mesh)");
@@ -70,11 +70,11 @@ void verb_remesh(CLI::App& app) {
     const TagTable table = c->tags.empty() ? default_tag_table() : read_tag_table(c->tags);
     const auto t0 = std::chrono::steady_clock::now();
     auto seconds = [](std::chrono::steady_clock::time_point t) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count(); };
-    const HaloDir halo = read_halo_dir(a->halo);
+    HaloDir halo = read_halo_dir(a->halo);
     const TetMesh heart = read_mesh(a->heart);
     RemeshReport r;
     r.seconds_read = seconds(t0);
-    const TetMesh m = remesh_variant(halo, heart, table, a->options, r);
+    const TetMesh m = remesh_variant(std::move(halo), heart, table, a->options, r);  // the outer part is not copied
     const auto t1 = std::chrono::steady_clock::now();
     write_mesh(c->output, m);
     r.seconds_write = seconds(t1);

@@ -20,7 +20,10 @@ j = json.load(open("h/halo.json"))
 ref = j["reference"]
 assert j["files"]["reference"] == "reference.bin" and os.path.exists("h/reference.bin"), j["files"]
 assert ref["tets"] > 0 and ref["min_dihedral_deg"] >= 12 and ref["method"].startswith("gmsh"), ref
-assert os.path.getsize("h/reference.bin") == 16 + 32 + 4 * (ref["boundary_points"] + ref["heart_surface_points"]) + 24 * ref["points"] + 16 * ref["tets"]
+assert ref["heart_triangles"] > 0 and ref["heart_tags"] > 0, ref  # format 2: the heart surface is stored too
+assert os.path.getsize("h/reference.bin") == 16 + 48 + 4 * (ref["boundary_points"] + ref["heart_surface_points"]) + 24 * ref["points"] + \
+    16 * ref["tets"] + 4 * ref["heart_tags"] + 12 * ref["heart_triangles"]
+assert open("h/reference.bin", "rb").read(16) == b"ECGTWIN-HALOREF2"
 run("axes", "h/heart.vtu", "-o", "axes.json", "-q")
 
 

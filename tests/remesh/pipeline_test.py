@@ -36,12 +36,14 @@ assert q["units"]["length"] == "mm"
 n, dmin = check_variant("h/outer.vtu", "hv.vtu", "v1.vtu")
 assert n == q["halo"]["tets"] and abs(dmin - q["halo"]["min_dihedral_deg"]) < 1e-9, (n, dmin, q["halo"])
 print(f"halo {n} tets, min dihedral {dmin:.2f} deg, {q['method']}, {q['seconds']['total']:.2f} s")
-# the optimiser's bound: a timeout is recorded as a failed candidate (the Gmsh mesh stays), and
-# below the floor the variant is refused with one line, nothing written
+# the optimiser's bound (cooperative, in process): no pass is started after it, so the Gmsh mesh
+# comes back unchanged; below the floor the variant is refused with one line, nothing written
 run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "t.vtu", "--json", "qt.json", "--optimize-seconds", "0.001",
     "--min-dihedral", "0", "-q")
 qt = json.load(open("qt.json"))
-assert qt["method"] == "gmsh delaunay" and "timed out" in qt["candidates"][1]["failed"], qt["candidates"]
+c0, c1 = qt["candidates"][:2]
+assert c1["name"] == "gmsh delaunay + optimize" and c1["optimizer"]["passes"] == 0, qt["candidates"]
+assert c1["min_dihedral_deg"] == c0["min_dihedral_deg"] == qt["halo"]["min_dihedral_deg"] and c1["tets"] == c0["tets"], qt["candidates"]
 p = run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "t2.vtu", "--optimize-seconds", "0.001",
         "--min-dihedral", str(qt["halo"]["min_dihedral_deg"] + 0.5), expect=1)
 assert "below --min-dihedral" in p.stderr and p.stderr.count("\n") == 1 and not os.path.exists("t2.vtu"), p.stderr

@@ -1,5 +1,6 @@
 // Remesh library tests: the bounded runner, the carve cleaning, the Gmsh fill and the
 // whole halo + remesh chain on a synthetic heart-in-box model (exact conformity by ids).
+#include "geometry/atomic_file.h"
 #include "geometry/boundary.h"
 #include "geometry/errors.h"
 #include "geometry/mesh_quality.h"
@@ -241,6 +242,21 @@ TEST(Remesh, IsDeterministic) {
   EXPECT_EQ(r1.method, "gmsh delaunay + optimize");
   EXPECT_TRUE(same_bits(a.V, b.V));
   EXPECT_TRUE(a.T == b.T);
+  // The overload that takes the outer part in (no copy) assembles the same model, every array.
+  HaloDir taken = c.dir;
+  RemeshReport r3;
+  const TetMesh d = remesh_variant(std::move(taken), heart, c.table, {}, r3);
+  EXPECT_EQ(taken.outer.T.rows(), 0);
+  EXPECT_TRUE(same_bits(a.V, d.V));
+  EXPECT_TRUE(a.T == d.T);
+  EXPECT_TRUE(a.tag == d.tag);
+  EXPECT_TRUE(same_bits(a.fibre, d.fibre));
+  EXPECT_TRUE(same_bits(a.sheet, d.sheet));
+  EXPECT_EQ(a.fibre.rows(), a.T.rows());
+  EXPECT_TRUE(a.point_data == d.point_data);
+  EXPECT_TRUE(a.cell_data == d.cell_data);
+  EXPECT_EQ(a.cell_data.at("region_id").rows(), a.T.rows());
+  EXPECT_EQ(a.point_data.at("potential").rows(), a.V.rows());
 }
 
 TEST(Remesh, RefusesAHeartWithinTheClearanceBeforeMeshing) {
@@ -299,6 +315,31 @@ TEST(Morph, ReferenceRoundTripsAndZeroDisplacementIsTheReference) {
   EXPECT_EQ(back.heart_points, ref.heart_points);
   EXPECT_TRUE(same_bits(back.mesh.V, ref.mesh.V));
   EXPECT_EQ(back.mesh.T, ref.mesh.T);
+  // Version 2 keeps the heart surface and the heart tags it was taken for.
+  EXPECT_TRUE(ref.heart_triangles == heart_surface(c.dir.heart, c.table));
+  EXPECT_TRUE(back.heart_triangles == ref.heart_triangles);
+  const std::vector<int> heart_tags = c.table.of(heart_tissues());
+  EXPECT_TRUE(back.heart_tags == Eigen::Map<const Eigen::VectorXi>(heart_tags.data(), long(heart_tags.size())));
+  {
+    // A version-1 file (no tags, no triangles) is still read, the same but for those.
+    HaloReference v1 = ref;
+    v1.heart_tags.resize(0), v1.heart_triangles.resize(0, 3);
+    write_reference("morph_ref_v1.bin", v1);
+    std::string bytes = read_file("morph_ref_v1.bin");
+    bytes.replace(15, 1, "1");
+    bytes.erase(16 + 4 * 8, 2 * 8);  // the two counts of version 2 (both 0)
+    write_atomically("morph_ref_v1.bin", [&](std::ostream& os) { os << bytes; });
+    const HaloReference old = read_reference("morph_ref_v1.bin");
+    EXPECT_TRUE(same_bits(old.mesh.V, ref.mesh.V));
+    EXPECT_EQ(old.mesh.T, ref.mesh.T);
+    EXPECT_EQ(old.heart_points, ref.heart_points);
+    EXPECT_EQ(old.heart_triangles.rows(), 0);
+    // Heart triangles that do not use exactly the listed heart points are refused.
+    HaloReference wrong = ref;
+    wrong.heart_triangles = ref.heart_triangles.topRows(ref.heart_triangles.rows() / 2);
+    write_reference("morph_ref_bad.bin", wrong);
+    EXPECT_THROW(read_reference("morph_ref_bad.bin"), FormatError);
+  }
   // The heart surface where it is: the Laplacian's right-hand side is zero, so the morph
   // returns the reference bit for bit in one step.
   const long ns = ref.boundary_points.size(), nh = ref.heart_points.size();

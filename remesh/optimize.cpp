@@ -7,6 +7,7 @@
 #include "remesh/optimize_mesh.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -17,9 +18,34 @@ namespace ecgtwin {
 double tet_min_dihedral(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                         const Eigen::Vector3d& d) {
   if (!(tet_signed_volume(a, b, c, d) > 0)) return -1;
-  // The quality summaries' own formula (geometry/mesh_quality.h), so the optimiser's minimum
-  // is bit for bit the one quality.json reports.
-  return tet_min_dihedral_angle(a, b, c, d);
+  // tet_min_dihedral_angle (geometry/mesh_quality.cpp) bit for bit, so that the optimiser's
+  // minimum is the one quality.json reports, with one atan2 instead of six: the same face
+  // normals, sine-like s = |u x v| and cosine-like c = u . v per edge; the edge angle is
+  // 180 - atan2(s, c) in degrees, so the smallest angle is at the largest atan2, found with
+  // p = 1 - c / (|c| + s), which rises with atan2(s, c) on [0, 180] deg (slope >= 1/2 per
+  // radian). atan2 is then evaluated, by the library's formula, for every edge whose p is
+  // within 1e-9 of the largest (far above p's rounding), and the least of those is returned.
+  constexpr double kPi = 3.14159265358979323846;
+  const std::array<Eigen::Vector3d, 4> n = {(c - b).cross(d - b), (d - a).cross(c - a), (b - a).cross(d - a), (c - a).cross(b - a)};
+  static const int opp[6][2] = {{2, 3}, {1, 3}, {1, 2}, {0, 3}, {0, 2}, {0, 1}};
+  double sn[6], cs[6], p[6], p_max = -1;
+  for (int e = 0; e < 6; ++e) {
+    const Eigen::Vector3d& u = n[size_t(opp[e][0])];
+    const Eigen::Vector3d& v = n[size_t(opp[e][1])];
+    p[e] = -2;  // an edge without an angle (a zero normal: NaN in the library, skipped)
+    if (u.squaredNorm() == 0 || v.squaredNorm() == 0) continue;
+    sn[e] = u.cross(v).norm(), cs[e] = u.dot(v);
+    const double den = std::abs(cs[e]) + sn[e];
+    p[e] = den > 0 ? 1 - cs[e] / den : 0;
+    p_max = std::max(p_max, p[e]);
+  }
+  double lo = std::numeric_limits<double>::quiet_NaN();
+  for (int e = 0; e < 6; ++e)
+    if (p[e] > -2 && p[e] >= p_max - 1e-9) {
+      const double x = (kPi - std::atan2(sn[e], cs[e])) * 180.0 / kPi;
+      lo = std::isnan(lo) ? x : std::min(lo, x);
+    }
+  return lo;
 }
 
 namespace {

@@ -101,21 +101,31 @@ struct BadBlock {
 } // namespace
 
 TEST(Optimize, MinDihedralMatchesTheGeometryLibrary) {
+  // tet_min_dihedral computes one atan2 instead of six: random tets, flat and needle-like
+  // ones, and near-ties (regular tets, slightly perturbed: six almost equal angles).
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);
-  for (int i = 0; i < 200; ++i) {
+  const Eigen::Vector3d regular[4] = {{1, 1, 1}, {1, -1, -1}, {-1, -1, 1}, {-1, 1, -1}};  // positive
+  int ties = 0;
+  for (int i = 0; i < 200000; ++i) {
     Eigen::Vector3d p[4];
     for (auto& x : p) x = {u(rng), u(rng), u(rng)};
+    if (i % 4 == 1) p[3] = p[0] + 1e-7 * p[3] + 0.5 * (p[1] - p[0]);      // nearly flat
+    if (i % 4 == 2) p[1] = p[0] + 1e-6 * p[1];                              // a very short edge
+    if (i % 4 == 3)
+      for (int k = 0; k < 4; ++k) p[k] = regular[k] + std::ldexp(1.0, -40 - i % 13) * p[k];  // near-ties
     const auto a = tet_dihedral_angles(p[0], p[1], p[2], p[3]);
     const double q = tet_min_dihedral(p[0], p[1], p[2], p[3]);
     if (tet_signed_volume(p[0], p[1], p[2], p[3]) > 0) {
       // the same function as the quality summaries: equal bit for bit, not only close
       EXPECT_EQ(q, *std::min_element(a.begin(), a.end()));
       EXPECT_EQ(q, tet_min_dihedral_angle(p[0], p[1], p[2], p[3]));
+      ties += i % 4 == 3;
     } else {
       EXPECT_EQ(q, -1);
     }
   }
+  EXPECT_GT(ties, 40000);  // the near-ties were positive tets, compared
 }
 
 TEST(Optimize, ThreeTetsAroundALongEdgeBecomeTwo) {

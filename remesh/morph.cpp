@@ -8,6 +8,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
@@ -42,20 +43,24 @@ Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, 
   const long nfree = m.V.rows() - nb;
   Points U = Points::Zero(nfree, 3);
   if (nfree == 0) return U;
-  // Element matrices (in parallel: each tet's own), then rows assembled point by point over
-  // the incident tets (in tet order: deterministic; rows in parallel, each row's sums in the
-  // same order at any thread count) into CSR.
+  // Rows assembled point by point over the incident tets (in tet order: deterministic; rows in
+  // parallel, each row's sums in the same order at any thread count) straight into A's CSR
+  // arrays; the element matrices are recomputed per incidence instead of stored (1.1M 4x4
+  // matrices at paper size cost more in fresh memory than in arithmetic).
   const long nt = m.T.rows(), nv = m.V.rows();
-  std::vector<Eigen::Matrix4d> K(static_cast<size_t>(nt));
+  auto element = [&](long t, double& vol) {
+    Eigen::Matrix<double, 4, 3> G;
+    tet_gradients(m.V.row(m.T(t, 0)).transpose(), m.V.row(m.T(t, 1)).transpose(), m.V.row(m.T(t, 2)).transpose(),
+                  m.V.row(m.T(t, 3)).transpose(), G, vol);
+    const Eigen::Matrix4d K = G * G.transpose();  // vol * (1 / vol) * G G^T
+    return K;
+  };
   std::vector<char> inverted(static_cast<size_t>(nt), 0);
   tbb::parallel_for(tbb::blocked_range<long>(0, nt, 4096), [&](const tbb::blocked_range<long>& range) {
     for (long t = range.begin(); t < range.end(); ++t) {
-      Eigen::Matrix<double, 4, 3> G;
       double vol = 0;
-      tet_gradients(m.V.row(m.T(t, 0)).transpose(), m.V.row(m.T(t, 1)).transpose(), m.V.row(m.T(t, 2)).transpose(),
-                    m.V.row(m.T(t, 3)).transpose(), G, vol);
+      element(t, vol);
       inverted[size_t(t)] = !(vol > 0);
-      K[size_t(t)] = G * G.transpose();  // vol * (1 / vol) * G G^T
     }
   });
   std::vector<int> start(size_t(nv) + 1, 0), inc(size_t(nt) * 4);
@@ -69,37 +74,54 @@ Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, 
     for (long t = 0; t < nt; ++t)
       for (int k = 0; k < 4; ++k) inc[size_t(fill[size_t(m.T(t, k))]++)] = int(t);
   }
-  // The free neighbours (columns) of each free point, sorted.
-  std::vector<std::vector<int>> row_cols(static_cast<size_t>(nfree));
+  // The free neighbours (columns) of free point i, sorted, into `cols`; a per-thread stamp
+  // array (nfree entries) marks those already listed in this call.
+  struct Seen {
+    std::vector<long> at;
+    long stamp = 0;
+  };
+  tbb::enumerable_thread_specific<Seen> seen_of([&] { return Seen{std::vector<long>(size_t(nfree), 0), 0}; });
+  auto columns = [&](long i, std::vector<int>& cols) {
+    Seen& seen = seen_of.local();
+    const long stamp = ++seen.stamp;
+    const int v = int(nb + i);
+    cols.clear();
+    for (int e = start[size_t(v)]; e < start[size_t(v) + 1]; ++e)
+      for (int k = 0; k < 4; ++k) {
+        const int c = m.T(inc[size_t(e)], k) - int(nb);
+        if (c >= 0 && seen.at[size_t(c)] != stamp) seen.at[size_t(c)] = stamp, cols.push_back(c);
+      }
+    std::sort(cols.begin(), cols.end());
+  };
+  Eigen::SparseMatrix<double, Eigen::RowMajor> A(nfree, nfree);
+  int* outer = A.outerIndexPtr();
+  outer[0] = 0;
   tbb::parallel_for(tbb::blocked_range<long>(0, nfree, 1024), [&](const tbb::blocked_range<long>& range) {
-    for (long i = range.begin(); i < range.end(); ++i) {
-      const int v = int(nb + i);
-      std::vector<int>& cols = row_cols[size_t(i)];
-      for (int e = start[size_t(v)]; e < start[size_t(v) + 1]; ++e)
-        for (int k = 0; k < 4; ++k)
-          if (m.T(inc[size_t(e)], k) >= nb) cols.push_back(m.T(inc[size_t(e)], k) - int(nb));
-      std::sort(cols.begin(), cols.end());
-      cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
-    }
+    std::vector<int> cols;
+    for (long i = range.begin(); i < range.end(); ++i) columns(i, cols), outer[i + 1] = int(cols.size());
   });
-  std::vector<int> outer(size_t(nfree) + 1, 0);
-  for (long i = 0; i < nfree; ++i) outer[size_t(i) + 1] = outer[size_t(i)] + int(row_cols[size_t(i)].size());
-  std::vector<int> inner(size_t(outer.back()));
-  std::vector<double> values(size_t(outer.back()), 0.0);
+  for (long i = 0; i < nfree; ++i) outer[i + 1] += outer[i];
+  A.resizeNonZeros(outer[nfree]);
+  int* inner = A.innerIndexPtr();
+  double* values = A.valuePtr();
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nfree, 3);
   tbb::parallel_for(tbb::blocked_range<long>(0, nfree, 1024), [&](const tbb::blocked_range<long>& range) {
+    std::vector<int> cols;
     for (long i = range.begin(); i < range.end(); ++i) {
       const int v = int(nb + i);
-      const std::vector<int>& cols = row_cols[size_t(i)];
-      const size_t base = size_t(outer[size_t(i)]);
-      std::copy(cols.begin(), cols.end(), inner.begin() + long(base));
+      columns(i, cols);
+      const size_t base = size_t(outer[i]);
+      std::copy(cols.begin(), cols.end(), inner + base);
+      std::fill(values + base, values + base + cols.size(), 0.0);
       for (int e = start[size_t(v)]; e < start[size_t(v) + 1]; ++e) {
         const int t = inc[size_t(e)];
         int a = 0;
         while (m.T(t, a) != v) ++a;
+        double vol = 0;
+        const Eigen::Matrix4d K = element(t, vol);
         for (int b = 0; b < 4; ++b) {
           const int vb = m.T(t, b);
-          const double k = K[size_t(t)](a, b);
+          const double k = K(a, b);
           if (vb >= nb) {
             const auto c = std::lower_bound(cols.begin(), cols.end(), vb - int(nb)) - cols.begin();
             values[base + size_t(c)] += k;
@@ -110,8 +132,6 @@ Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, 
       }
     }
   });
-  const Eigen::SparseMatrix<double, Eigen::RowMajor> A = Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>>(
-      nfree, nfree, long(values.size()), outer.data(), inner.data(), values.data());
   r.seconds_matrix += since(t0);
   const auto t1 = std::chrono::steady_clock::now();
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double, Eigen::RowMajor>, Eigen::Lower | Eigen::Upper> cg;

@@ -18,6 +18,7 @@
 #include <ctime>
 #include <limits>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #if defined(__linux__)
@@ -83,12 +84,17 @@ Csr node_tets(const Tets& T, const TetMetrics& m, long nv) {
 
 /// Per tet, the Gram matrix K = EᵀME of its edges E = [x1−x0, x2−x0, x3−x0] in the metric
 /// (k11, k12, k13, k22, k23, k33): every metric product a local update needs is a sum of
-/// these, so the updates read no coordinates. The face heights used for pruning are kept
-/// in their own array (16 bytes a tet), so a pruned visit does not read K.
+/// these, so the updates read no coordinates. The vertices and the face heights used for
+/// pruning share one 32-byte record a tet (one cache line read per visited tet), so a
+/// pruned visit does not read K.
+struct alignas(32) TetNodes {
+  int v[4];      ///< vertex ids
+  float h[4];    ///< metric distance of each vertex to its opposite face's plane, ms
+};
 struct TetGrams {
-  BigArray<eikonal_detail::TetGram> k;  ///< k11, k12, k13, k22, k23, k33
-  BigArray<std::array<float, 4>> height; ///< metric distance of each vertex to its opposite face's plane, ms
-  explicit TetGrams(std::size_t n) : k(n), height(n) {}
+  BigArray<eikonal_detail::TetGram> k; ///< k11, k12, k13, k22, k23, k33
+  BigArray<TetNodes> nodes;
+  explicit TetGrams(std::size_t n) : k(n), nodes(n) {}
 };
 
 TetGrams tet_grams(const Points& V, const Tets& T, const TetMetrics& m) {
@@ -107,24 +113,12 @@ TetGrams tet_grams(const Points& V, const Tets& T, const TetMetrics& m) {
       // |∇λ_k|²_D = (G⁻¹)_kk for k = 1..3 and |∇λ_0|²_D = 1ᵀG⁻¹1.
       const Eigen::Matrix3d Gi = G.inverse();
       const double g2[4] = {Gi.sum(), Gi(0, 0), Gi(1, 1), Gi(2, 2)};
+      for (int l = 0; l < 4; ++l) K.nodes[t].v[l] = T(t, l);
       for (int l = 0; l < 4; ++l)
-        K.height[t][l] = g2[l] > 0 && std::isfinite(g2[l]) ? float(0.999 / std::sqrt(g2[l])) : 0.f;
+        K.nodes[t].h[l] = g2[l] > 0 && std::isfinite(g2[l]) ? float(0.999 / std::sqrt(g2[l])) : 0.f;
     }
   });
   return K;
-}
-
-template <class F>
-std::vector<int> gather(long n, F&& keep) {
-  tbb::enumerable_thread_specific<std::vector<int>> parts;
-  tbb::parallel_for(tbb::blocked_range<long>(0, n), [&](const tbb::blocked_range<long>& r) {
-    auto& p = parts.local();
-    for (long k = r.begin(); k < r.end(); ++k) keep(k, p);
-  });
-  std::vector<int> out;
-  for (auto& p : parts) out.insert(out.end(), p.begin(), p.end());
-  tbb::parallel_sort(out.begin(), out.end()); // order is irrelevant to the values; sorted for locality
-  return out;
 }
 
 } // namespace
@@ -159,14 +153,19 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
   const auto K = tet_grams(V, T, metrics);
 
   Eigen::VectorXd u = initial;
-  std::vector<unsigned char> changed(nv, 0), pending_flag(nv, 0);
+  std::vector<unsigned char> changed(nv, 0);
   std::vector<std::atomic<unsigned char>> marked(nv);
+  tbb::enumerable_thread_specific<std::vector<int>> touched_parts;
+  auto touched_local = [&]() -> std::vector<int>& { return touched_parts.local(); };
   for (auto& a : marked) a.store(0, std::memory_order_relaxed);
-  // Released: the nodes whose value changed in the last round; every round reads the
-  // values of the previous one only (Jacobi), so the result never depends on scheduling.
+  // Released: the nodes whose value changed in the last round. A round visits each tet
+  // with a released vertex once and offers its other vertices their update from it;
+  // updates read the values (and sources) of the previous round only (Jacobi) and a
+  // node keeps the smallest (time, source) offered, so nothing depends on scheduling.
   std::vector<int> pending, released;
+  std::vector<unsigned char> accept;
   for (long i = 0; i < nv; ++i)
-    if (u[i] < kInf) pending.push_back(int(i)), pending_flag[i] = 1;
+    if (u[i] < kInf) pending.push_back(int(i));
   // Factored scheme: the source of each node's value and T0 of that source at the node.
   const bool factored = !o.sources.empty();
   std::vector<NodeFactor> nf;
@@ -194,80 +193,121 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
   const auto w1 = std::chrono::steady_clock::now();
   st.setup_wall = std::chrono::duration<double>(w1 - w0).count();
   const long max_rounds = o.max_rounds > 0 ? o.max_rounds : 20 * std::max(nv, 1L);
-  std::vector<double> next;
-  std::vector<int> next_src;
+  // Candidates of the round: the smallest (time, source) offered to each node, written by
+  // any thread (atomic minimum, a per-node lock for the pair); equal to u between rounds.
+  std::vector<std::atomic<double>> cand(nv);
+  std::vector<int> cand_src(nv, -1);
+  std::vector<std::atomic<unsigned char>> lock(nv);
+  for (long i = 0; i < nv; ++i) cand[i].store(u[i], std::memory_order_relaxed), lock[i].store(0, std::memory_order_relaxed);
+  if (factored)
+    for (long i = 0; i < nv; ++i) cand_src[i] = nf[i].s;
+  // Offers (t, s) to node i: kept if it is lexicographically smaller than the node's
+  // candidate, so the result does not depend on the order of the offers.
+  auto offer = [&](int i, double t, int s) {
+    if (!(t <= cand[i].load(std::memory_order_relaxed))) return false;
+    if (!factored) {
+      double cur = cand[i].load(std::memory_order_relaxed);
+      while (t < cur && !cand[i].compare_exchange_weak(cur, t, std::memory_order_relaxed)) {
+      }
+      return t < cur || t == cur;
+    }
+    for (int spin = 0; lock[i].exchange(1, std::memory_order_acquire); ++spin)
+      if (spin > 64) std::this_thread::yield(); // the holder may have been descheduled
+    const double cur = cand[i].load(std::memory_order_relaxed);
+    const bool take = t < cur || (t == cur && s < cand_src[i]);
+    if (take) cand[i].store(t, std::memory_order_relaxed), cand_src[i] = s;
+    lock[i].store(0, std::memory_order_release);
+    return take;
+  };
+  static const int others[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  // The update of vertex l of tet t from its opposite face (values of the last round).
+  auto update = [&](int t, const TetNodes& tn, const double* Tv, int l, long long& evaluated) {
+    const int* tv = tn.v;
+    const int i = tv[l];
+    const int* o3 = others[l];
+    const double Tf[3] = {Tv[o3[0]], Tv[o3[1]], Tv[o3[2]]};
+    const double lower = std::min(std::min(Tf[0], Tf[1]), Tf[2]);
+    // The height bound: no plain offer below min T + the height of the node above the
+    // face can exist, so against the live candidate. A factored correction can go below
+    // it: then against the node's value of the last round, independent of scheduling.
+    const double bound = factored ? u[i] : cand[i].load(std::memory_order_relaxed);
+    if (!(lower + tn.h[l] < bound)) return;
+    ++evaluated;
+    const eikonal_detail::LocalGram lg = eikonal_detail::local_gram(K.k[t], l);
+    LocalMin c = eikonal_detail::tet_update(lg, Tf[0], Tf[1], Tf[2], factored ? kInf : bound);
+    if (!(c.t < kInf)) return;
+    int cs = -1;
+    if (factored) {
+      const int f[3] = {tv[o3[0]], tv[o3[1]], tv[o3[2]]};
+      const double x[3] = {V(i, 0), V(i, 1), V(i, 2)};
+      // The skip bound compares with the node's value of the last round (not the live
+      // candidate), so which corrections are made does not depend on scheduling.
+      cs = factor_correct(c, u[i], K.k[t], lg, &metrics(t, 0), x, f, Tf, fctx);
+    }
+    if (c.t < u[i] && offer(i, c.t, cs) && marked[i].load(std::memory_order_relaxed) == 0 &&
+        marked[i].exchange(1, std::memory_order_relaxed) == 0)
+      touched_local().push_back(i);
+  };
   while (!pending.empty()) {
     if (st.rounds >= max_rounds)
       throw AlgorithmError("eikonal: no convergence after " + std::to_string(st.rounds) + " rounds");
     ++st.rounds;
     released.swap(pending);
     pending.clear();
-    for (int p : released) changed[p] = 1, pending_flag[p] = 0;
-    // Active list: the neighbours of released nodes (a set, so independent of scheduling).
-    std::vector<int> active = gather(long(released.size()), [&](long k, std::vector<int>& out) {
-      const int c = released[k];
-      for (long e = nt.start[c]; e < nt.start[c + 1]; ++e) {
-        const int* tv = &T(nt.items[e] >> 2, 0);
-        for (int k = 0; k < 4; ++k) {
-          auto& m = marked[tv[k]]; // plain load first: most neighbours are already marked
-          if (tv[k] != c && m.load(std::memory_order_relaxed) == 0 && m.exchange(1, std::memory_order_relaxed) == 0)
-            out.push_back(tv[k]);
-        }
-      }
-    });
-    next.resize(active.size());
-    if (factored) next_src.resize(active.size());
-    static const int others[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
-    tbb::parallel_for(tbb::blocked_range<long>(0, long(active.size())), [&](const tbb::blocked_range<long>& r) {
+    for (int p : released) changed[p] = 1;
+    // Each tet with a released vertex once (from its first released vertex): the
+    // vertices whose opposite face holds a released vertex get its offers.
+    tbb::enumerable_thread_specific<long long> evaluated(0);
+    tbb::parallel_for(tbb::blocked_range<long>(0, long(released.size())), [&](const tbb::blocked_range<long>& r) {
+      long long& ev = evaluated.local();
       for (long k = r.begin(); k < r.end(); ++k) {
-        const int i = active[k];
-        double best = u[i];
-        int best_src = factored ? nf[i].s : -1;
-        for (long e = nt.start[i]; e < nt.start[i + 1]; ++e) {
-          const int t = nt.items[e] >> 2, l = nt.items[e] & 3;
-          const int* tv = &T(t, 0);
-          unsigned char ch[4] = {changed[tv[0]], changed[tv[1]], changed[tv[2]], changed[tv[3]]};
-          ch[l] = 0;
-          const bool fresh = (ch[0] | ch[1] | ch[2] | ch[3]) != 0;
-          // Only a tet with a vertex released this round can lower the value, and only
-          // if its smallest time plus the height of the node above the face does.
-          if (!fresh) continue;
-          const int* o3 = others[l];
-          const double Tf[3] = {u[tv[o3[0]]], u[tv[o3[1]]], u[tv[o3[2]]]};
-          const double lower = std::min(std::min(Tf[0], Tf[1]), Tf[2]);
-          if (lower + K.height[t][l] >= best) continue;
-          const eikonal_detail::LocalGram lg = eikonal_detail::local_gram(K.k[t], l);
-          LocalMin c = eikonal_detail::tet_update(lg, Tf[0], Tf[1], Tf[2]);
-          if (!factored) {
-            best = std::min(best, c.t);
-            continue;
-          }
-          if (!(c.t < kInf)) continue;
-          const int f[3] = {tv[o3[0]], tv[o3[1]], tv[o3[2]]};
-          const double x[3] = {V(i, 0), V(i, 1), V(i, 2)};
-          const int cs = factor_correct(c, best, K.k[t], lg, &metrics(t, 0), x, f, Tf, fctx);
-          if (c.t < best) best = c.t, best_src = cs;
+        const int c = released[k];
+        // The rounds wait on memory: fetch the tet records of the next released node and
+        // the tet rows of the one after it while this one is processed.
+        if (k + 1 < r.end()) {
+          const int c1 = released[k + 1];
+          for (long e = nt.start[c1]; e < nt.start[c1 + 1]; ++e) __builtin_prefetch(&K.nodes[std::size_t(nt.items[e] >> 2)]);
         }
-        next[k] = best;
-        if (factored) next_src[k] = best_src;
+        if (k + 2 < r.end()) __builtin_prefetch(&nt.items[std::size_t(nt.start[released[k + 2]])]);
+        for (long e = nt.start[c]; e < nt.start[c + 1]; ++e) {
+          const int t = nt.items[e] >> 2, lc = nt.items[e] & 3;
+          const TetNodes& tn = K.nodes[t];
+          int first = -1, count = 0;
+          for (int j = 0; j < 4; ++j)
+            if (changed[tn.v[j]]) count += 1, first = first < 0 ? j : first;
+          if (first != lc) continue;
+          const double Tv[4] = {u[tn.v[0]], u[tn.v[1]], u[tn.v[2]], u[tn.v[3]]};
+          for (int l = 0; l < 4; ++l)
+            if (count > 1 || l != lc) update(t, tn, Tv, l, ev);
+        }
       }
     });
-    st.updates += long(active.size());
+    for (long long e : evaluated) st.updates += e;
     for (int c : released) changed[c] = 0;
-    const std::vector<int> improved = gather(long(active.size()), [&](long k, std::vector<int>& out) {
-      const int i = active[k];
-      marked[i].store(0, std::memory_order_relaxed);
-      const double old = u[i];
-      if (next[k] < old && (old == kInf || old - next[k] > o.rel_tolerance * next[k] + o.abs_tolerance))
-        out.push_back(int(k));
+    std::vector<int> touched;
+    for (auto& p : touched_parts) touched.insert(touched.end(), p.begin(), p.end()), p.clear();
+    tbb::parallel_sort(touched.begin(), touched.end());
+    // Accepted: a drop by more than the tolerance; otherwise the candidate is reset.
+    // (Each touched node once, so in parallel; the accepted ones in increasing order.)
+    accept.resize(touched.size());
+    tbb::parallel_for(tbb::blocked_range<long>(0, long(touched.size())), [&](const tbb::blocked_range<long>& r) {
+      for (long k = r.begin(); k < r.end(); ++k) {
+        const int i = touched[k];
+        marked[i].store(0, std::memory_order_relaxed);
+        const double old = u[i], now = cand[i].load(std::memory_order_relaxed);
+        accept[k] = now < old && (old == kInf || old - now > o.rel_tolerance * now + o.abs_tolerance);
+        if (accept[k]) {
+          u[i] = now;
+          if (factored && nf[i].s != cand_src[i]) nf[i] = factor_at(cand_src[i], i);
+        } else {
+          cand[i].store(old, std::memory_order_relaxed);
+          if (factored) cand_src[i] = nf[i].s;
+        }
+      }
     });
-    for (int q : improved) {
-      const int i = active[q];
-      u[i] = next[q];
-      if (factored && nf[i].s != next_src[q]) nf[i] = factor_at(next_src[q], i);
-      if (!pending_flag[i]) pending_flag[i] = 1, pending.push_back(i);
-    }
-    st.changes += long(improved.size());
+    for (std::size_t k = 0; k < touched.size(); ++k)
+      if (accept[k]) pending.push_back(touched[k]);
+    st.changes += long(pending.size());
   }
   st.solve_cpu = double(std::clock() - c1) / CLOCKS_PER_SEC;
   st.solve_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w1).count();

@@ -59,7 +59,7 @@ struct EikonalOptions {
 
 struct EikonalStats {
   long rounds = 0;        ///< Jacobi rounds until no node changed
-  long long updates = 0;  ///< node updates evaluated (active-list entries summed)
+  long long updates = 0;  ///< local updates solved (a vertex from a tet's opposite face, past the height bound)
   long long changes = 0;  ///< node values that decreased
   double setup_cpu = 0;   ///< process CPU seconds (std::clock, all threads) in the set-up
   double solve_cpu = 0;   ///< process CPU seconds in the rounds

@@ -68,17 +68,20 @@ inline int factor_correct(LocalMin& c, double best, const TetGram& K, const Loca
                           const double* mt, const double* x, const int* f, const double* Tf,
                           const FactorContext& fc) {
   int cand[3], nc = 0, heavy = 0, npos = 0;
-  double rmin = kInf;
   for (int j = 0; j < 3; ++j) {
     if (c.w[j] > c.w[heavy]) heavy = j;
+    npos += c.w[j] > 0;
+  }
+  const int fallback = fc.nf[f[heavy]].s;
+  if (npos < 2) return fallback; // a vertex minimiser: no correction (and no other factor read)
+  double rmin = kInf;
+  for (int j = 0; j < 3; ++j) {
     if (!(c.w[j] > 0)) continue;
-    ++npos;
     const NodeFactor& n = fc.nf[f[j]];
     rmin = std::min(rmin, n.r);
     if (n.s >= 0 && n.s != (nc > 0 ? cand[0] : -1) && n.s != (nc > 1 ? cand[1] : -1)) cand[nc++] = n.s;
   }
-  const int fallback = fc.nf[f[heavy]].s;
-  if (nc == 0 || npos < 2) return fallback;
+  if (nc == 0) return fallback;
   // Skip when rmin > 2d and c.t − 4·Σ wⱼ|xⱼ − p*|²/(2(rmin − d)) >= best, i.e.
   // δ(rmin − d) >= 2·D2 with δ = c.t − best > 0, D2 = Σ wⱼ Pⱼⱼ − |x − p*|² (tet metric),
   // on squares: A = δ·rmin − 2·D2 >= δ·d.

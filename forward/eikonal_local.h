@@ -24,14 +24,19 @@ struct LocalMin {
 /// μ ∈ (0, 1), given Pjj = y_jᵀMy_j, Pjk, Pkk with y = x − x_node; t = +inf when there is
 /// none (the function is convex in μ: then the minimum is at an end point, a vertex
 /// candidate that the caller takes separately). w[0] = μ (weight of j), w[1] = 1 − μ.
-inline LocalMin edge_interior(double Tj, double Tk, double Pjj, double Pjk, double Pkk) {
+/// t = +inf too when the point cannot be below `cap` (t ≥ min(Tj, Tk) + the distance
+/// to the edge's line, compared on squares).
+inline LocalMin edge_interior(double Tj, double Tk, double Pjj, double Pjk, double Pkk, double cap = kInf) {
   LocalMin r;
   const double G = Pjj - 2 * Pjk + Pkk, g = Pjk - Pkk, dT = Tj - Tk;
-  if (!(G > 0)) return r;
+  const double lo = std::min(Tj, Tk);
+  if (!(G > 0) || !(lo < cap)) return r;
   const double iG = 1 / G;
   const double s = 1 - dT * dT * iG;
   if (!(s > 0)) return r;
   const double h = std::max(Pkk - g * g * iG, 0.0);
+  const double m = cap - lo;
+  if (!(h < s * m * m)) return r;
   const double n = std::sqrt(h / s);
   const double mu = (-g - n * dT) * iG;
   if (mu > 0 && mu < 1) r.t = Tk + mu * dT + n, r.w[0] = mu, r.w[1] = 1 - mu, r.dist = n;
@@ -79,11 +84,14 @@ inline void take(LocalMin& best, const LocalMin& c, int i, int j) {
 
 /// The exact Hopf-Lax update of a vertex from the opposite face (a, b, c) with metric
 /// products q and face times Ta, Tb, Tc. Infinite times restrict the minimum to the
-/// finite edge or vertex.
-inline LocalMin tet_update(const LocalGram& q, double Ta, double Tb, double Tc) {
+/// finite edge or vertex. When the minimum lies on the face's boundary, candidates that
+/// cannot be below `cap` are not evaluated: t = +inf if the minimum is not below it.
+inline LocalMin tet_update(const LocalGram& q, double Ta, double Tb, double Tc, double cap = kInf) {
   const double Paa = q.Paa, Pbb = q.Pbb, Pcc = q.Pcc, Pab = q.Pab, Pac = q.Pac, Pbc = q.Pbc;
   const bool fa = Ta < kInf, fb = Tb < kInf, fc = Tc < kInf;
   LocalMin best;
+  // The edges to search if the minimum is on the boundary: bit 0 ab, bit 1 ac, bit 2 bc.
+  int edges = 7;
   if (fa && fb && fc) {
     // q(λ) = y_c + λ1 (y_a − y_c) + λ2 (y_b − y_c); G = EᵀME, g = EᵀM y_c.
     const double G11 = Paa - 2 * Pac + Pcc, G22 = Pbb - 2 * Pbc + Pcc;
@@ -106,19 +114,29 @@ inline LocalMin tet_update(const LocalGram& q, double Ta, double Tb, double Tc) 
           best.w[0] = l1, best.w[1] = l2, best.w[2] = 1 - l1 - l2, best.dist = n;
           return best;
         }
+        // The plane's minimiser (l1, l2) is outside: the function is convex, so the
+        // face's minimum lies on an edge whose constraint that point violates (a point in
+        // the relative interior of any other edge, or at a vertex off those edges, could be
+        // improved towards it inside the face).
+        edges = (l1 + l2 > 1 ? 1 : 0) | (l2 < 0 ? 2 : 0) | (l1 < 0 ? 4 : 0);
       }
     }
   }
   // The minimum lies on the boundary of the finite part of the face: vertex candidates
-  // (one square root each), then the edges' interior stationary points.
-  const double ra = std::sqrt(Paa), rb = std::sqrt(Pbb), rc = std::sqrt(Pcc);
-  const double va = fa ? Ta + ra : kInf, vb = fb ? Tb + rb : kInf, vc = fc ? Tc + rc : kInf;
-  if (va < best.t) best = LocalMin{}, best.t = va, best.w[0] = 1, best.dist = ra;
-  if (vb < best.t) best = LocalMin{}, best.t = vb, best.w[1] = 1, best.dist = rb;
-  if (vc < best.t) best = LocalMin{}, best.t = vc, best.w[2] = 1, best.dist = rc;
-  if (fa && fb) take(best, edge_interior(Ta, Tb, Paa, Pab, Pbb), 0, 1);
-  if (fa && fc) take(best, edge_interior(Ta, Tc, Paa, Pac, Pcc), 0, 2);
-  if (fb && fc) take(best, edge_interior(Tb, Tc, Pbb, Pbc, Pcc), 1, 2);
+  // (a square root each, taken only if its square can beat the best so far), then the
+  // edges' interior stationary points.
+  auto vertex = [&](double Tj, double Pjj, int j) {
+    const double m = std::min(cap, best.t) - Tj;
+    if (!(m > 0) || !(Pjj < m * m)) return;
+    const double r = std::sqrt(Pjj);
+    if (Tj + r < best.t) best = LocalMin{}, best.t = Tj + r, best.w[j] = 1, best.dist = r;
+  };
+  if (edges & 3) vertex(Ta, Paa, 0);
+  if (edges & 5) vertex(Tb, Pbb, 1);
+  if (edges & 6) vertex(Tc, Pcc, 2);
+  if ((edges & 1) && fa && fb) take(best, edge_interior(Ta, Tb, Paa, Pab, Pbb, std::min(cap, best.t)), 0, 1);
+  if ((edges & 2) && fa && fc) take(best, edge_interior(Ta, Tc, Paa, Pac, Pcc, std::min(cap, best.t)), 0, 2);
+  if ((edges & 4) && fb && fc) take(best, edge_interior(Tb, Tc, Pbb, Pbc, Pcc, std::min(cap, best.t)), 1, 2);
   return best;
 }
 

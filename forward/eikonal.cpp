@@ -221,7 +221,7 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
   };
   static const int others[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
   // The update of vertex l of tet t from its opposite face (values of the last round).
-  auto update = [&](int t, const TetNodes& tn, const double* Tv, int l, long long& evaluated) {
+  auto update = [&](int t, const TetNodes& tn, const double* Tv, int rel, int l, long long& evaluated) {
     const int* tv = tn.v;
     const int i = tv[l];
     const int* o3 = others[l];
@@ -234,7 +234,8 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
     if (!(lower + tn.h[l] < bound)) return;
     ++evaluated;
     const eikonal_detail::LocalGram lg = eikonal_detail::local_gram(K.k[t], l);
-    LocalMin c = eikonal_detail::tet_update(lg, Tf[0], Tf[1], Tf[2], factored ? kInf : bound);
+    const int face_rel = ((rel >> o3[0]) & 1) | ((rel >> o3[1]) & 1) << 1 | ((rel >> o3[2]) & 1) << 2;
+    LocalMin c = eikonal_detail::tet_update(lg, Tf[0], Tf[1], Tf[2], factored ? kInf : bound, face_rel);
     if (!(c.t < kInf)) return;
     int cs = -1;
     if (factored) {
@@ -272,13 +273,13 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
         for (long e = nt.start[c]; e < nt.start[c + 1]; ++e) {
           const int t = nt.items[e] >> 2, lc = nt.items[e] & 3;
           const TetNodes& tn = K.nodes[t];
-          int first = -1, count = 0;
+          int first = -1, count = 0, rel = 0;
           for (int j = 0; j < 4; ++j)
-            if (changed[tn.v[j]]) count += 1, first = first < 0 ? j : first;
+            if (changed[tn.v[j]]) count += 1, first = first < 0 ? j : first, rel |= 1 << j;
           if (first != lc) continue;
           const double Tv[4] = {u[tn.v[0]], u[tn.v[1]], u[tn.v[2]], u[tn.v[3]]};
           for (int l = 0; l < 4; ++l)
-            if (count > 1 || l != lc) update(t, tn, Tv, l, ev);
+            if (count > 1 || l != lc) update(t, tn, Tv, rel, l, ev);
         }
       }
     });

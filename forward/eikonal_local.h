@@ -86,7 +86,10 @@ inline void take(LocalMin& best, const LocalMin& c, int i, int j) {
 /// products q and face times Ta, Tb, Tc. Infinite times restrict the minimum to the
 /// finite edge or vertex. When the minimum lies on the face's boundary, candidates that
 /// cannot be below `cap` are not evaluated: t = +inf if the minimum is not below it.
-inline LocalMin tet_update(const LocalGram& q, double Ta, double Tb, double Tc, double cap = kInf) {
+/// `changed` (bits 1, 2, 4 for a, b, c) names the vertices whose time changed since the
+/// face was last solved: a boundary point with no weight on them was offered then (same
+/// times), so only the vertices in it and the edges touching it are searched.
+inline LocalMin tet_update(const LocalGram& q, double Ta, double Tb, double Tc, double cap = kInf, int changed = 7) {
   const double Paa = q.Paa, Pbb = q.Pbb, Pcc = q.Pcc, Pab = q.Pab, Pac = q.Pac, Pbc = q.Pbc;
   const bool fa = Ta < kInf, fb = Tb < kInf, fc = Tc < kInf;
   LocalMin best;
@@ -131,9 +134,10 @@ inline LocalMin tet_update(const LocalGram& q, double Ta, double Tb, double Tc, 
     const double r = std::sqrt(Pjj);
     if (Tj + r < best.t) best = LocalMin{}, best.t = Tj + r, best.w[j] = 1, best.dist = r;
   };
-  if (edges & 3) vertex(Ta, Paa, 0);
-  if (edges & 5) vertex(Tb, Pbb, 1);
-  if (edges & 6) vertex(Tc, Pcc, 2);
+  edges &= (changed & 3 ? 1 : 0) | (changed & 5 ? 2 : 0) | (changed & 6 ? 4 : 0);
+  if ((edges & 3) && (changed & 1)) vertex(Ta, Paa, 0);
+  if ((edges & 5) && (changed & 2)) vertex(Tb, Pbb, 1);
+  if ((edges & 6) && (changed & 4)) vertex(Tc, Pcc, 2);
   if ((edges & 1) && fa && fb) take(best, edge_interior(Ta, Tb, Paa, Pab, Pbb, std::min(cap, best.t)), 0, 1);
   if ((edges & 2) && fa && fc) take(best, edge_interior(Ta, Tc, Paa, Pac, Pcc, std::min(cap, best.t)), 0, 2);
   if ((edges & 4) && fb && fc) take(best, edge_interior(Tb, Tc, Pbb, Pbc, Pcc, std::min(cap, best.t)), 1, 2);

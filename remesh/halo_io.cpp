@@ -6,6 +6,9 @@
 #include "geometry/io/read_mesh.h"
 #include "geometry/json_file.h"
 #include "geometry/submesh.h"
+#include "remesh/halo_cache.h"
+
+#include <tbb/parallel_invoke.h>
 
 #include <cstring>
 #include <filesystem>
@@ -28,6 +31,10 @@ nlohmann::ordered_json write_halo(const std::string& dir, const HaloParts& p, co
   write_index_map(join(dir, "outer.eidx"), p.outer_cell_parent);
   write_index_map(join(dir, "heart.nod"), p.heart_point_parent);
   write_index_map(join(dir, "heart.eidx"), p.heart_cell_parent);
+  // Binary copies for remesh (remesh/halo_cache.h), made from the VTU files as read back.
+  tbb::parallel_invoke(
+      [&] { write_mesh_cache(join(dir, "outer.bin"), read_mesh(join(dir, "outer.vtu")), std::int64_t(std::filesystem::file_size(join(dir, "outer.vtu")))); },
+      [&] { write_mesh_cache(join(dir, "heart.bin"), read_mesh(join(dir, "heart.vtu")), std::int64_t(std::filesystem::file_size(join(dir, "heart.vtu")))); });
   nlohmann::ordered_json j;
   j["units"] = {{"length", "mm"}, {"volume", "mm^3"}, {"angle", "deg"}};
   j["centre"] = {p.ball.centre.x(), p.ball.centre.y(), p.ball.centre.z()};
@@ -53,7 +60,9 @@ nlohmann::ordered_json write_halo(const std::string& dir, const HaloParts& p, co
   j["halo_tag"] = p.halo_tag;
   j["heart_tags"] = table.of(heart_tissues());
   j["model"] = model_path;
-  j["files"] = {{"outer", "outer.vtu"}, {"heart", "heart.vtu"}, {"boundary", "boundary.vtp"},
+  j["files"] = {{"outer", "outer.vtu"}, {"heart", "heart.vtu"}, {"outer_cache", "outer.bin"}, {"heart_cache", "heart.bin"},
+                {"cache_format", "ECGTWIN-TETMESH1: binary copies of outer.vtu and heart.vtu read by remesh (docs/remesh.md)"},
+                {"boundary", "boundary.vtp"},
                 {"outer_point_map", "outer.nod"}, {"outer_cell_map", "outer.eidx"},
                 {"heart_point_map", "heart.nod"}, {"heart_cell_map", "heart.eidx"},
                 {"index_map_format", "int32 little-endian, one per point/cell, model id (meshtool .nod/.eidx)"}};
@@ -80,8 +89,26 @@ HaloDir read_halo_dir(const std::string& path) {
     if (!j["files"].contains(key) || !j["files"][key].is_string()) throw FormatError(path, std::string("missing \"files\".\"") + key + "\"");
     return (dir / j["files"][key].get<std::string>()).string();
   };
-  d.outer = read_mesh(file("outer"));
-  d.heart = read_mesh(file("heart"));
+  // A part from its binary copy if the folder has one for the VTU file as it is now (the same
+  // size), else from the VTU file; both parts at once (one after the other at --threads 1).
+  auto part = [&](const char* key, const char* cache_key, TetMesh& out) {
+    const std::string vtu = file(key);
+    if (j["files"].contains(cache_key)) {
+      const std::string bin = file(cache_key);
+      std::error_code ec;
+      const auto bytes = std::filesystem::file_size(vtu, ec);
+      if (std::filesystem::exists(bin)) {
+        std::int64_t source = -1;
+        TetMesh m = read_mesh_cache(bin, source);
+        if (!ec && source == std::int64_t(bytes)) {
+          out = std::move(m);
+          return;
+        }
+      }
+    }
+    out = read_mesh(vtu);
+  };
+  tbb::parallel_invoke([&] { part("outer", "outer_cache", d.outer); }, [&] { part("heart", "heart_cache", d.heart); });
   const auto surface = read_halo_surface(path);
   if (!surface) throw FormatError(path, "missing \"boundary\" (a halo.json of `ecgtwin halo` names its boundary surface)");
   d.boundary = *surface;

@@ -6,6 +6,8 @@
 #include "geometry/io/read_mesh.h"
 #include "remesh/remesh.h"
 
+#include <tbb/parallel_invoke.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -70,8 +72,10 @@ void verb_remesh(CLI::App& app) {
     const TagTable table = c->tags.empty() ? default_tag_table() : read_tag_table(c->tags);
     const auto t0 = std::chrono::steady_clock::now();
     auto seconds = [](std::chrono::steady_clock::time_point t) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count(); };
-    HaloDir halo = read_halo_dir(a->halo);
-    const TetMesh heart = read_mesh(a->heart);
+    HaloDir halo;
+    TetMesh heart;
+    // The halo folder and the moved heart at once (one after the other at --threads 1).
+    tbb::parallel_invoke([&] { halo = read_halo_dir(a->halo); }, [&] { heart = read_mesh(a->heart); });
     RemeshReport r;
     r.seconds_read = seconds(t0);
     const TetMesh m = remesh_variant(std::move(halo), heart, table, a->options, r);  // the outer part is not copied

@@ -8,7 +8,8 @@
      rotations +-10 deg about each cardiac axis AB/RL/PA, scaling +-10 %; seeded by --seed,
      steps in cohort's order: scale, rotate ab/rl/pa, translate rl/pa/si, same axes.json).
      Each: `transform` then `remesh` (wall/CPU s and peak MiB by /usr/bin/time, bounded by
-     --timeout), then the outcome:
+     --timeout; "load": the 1/5/15-minute load average just before; "seconds": quality.json's
+     per-phase times: read, morph, optimize, assemble, write, ...), then the outcome:
        valid            exit 0 and the written mesh passes every conformity check of
                         tests/remesh/remesh_check.py (outer and heart bit-identical, each
                         interface triangle shared by one halo tet and one outer/heart tet, no
@@ -111,9 +112,10 @@ def run_variant(i):
     if t["exit"] != 0:
         rec.update(outcome="failed", reason="transform: exit %s: %s" % (t["exit"], t["stderr"]))
         return rec
+    load = [round(x, 2) for x in os.getloadavg()]  # 1/5/15-minute load before the run (others' work too)
     r = timed([EXE, "remesh", "--halo", "h/halo.json", "--heart", hv, "-o", vv, "--json", qj, "-q", *remesh_args],
               timeout=a.timeout)
-    rec.update(exit=r["exit"], wall=r["wall"], cpu=cpu(r), user=r["user"], sys=r["sys"], peak_mib=r["peak_mib"])
+    rec.update(exit=r["exit"], wall=r["wall"], cpu=cpu(r), user=r["user"], sys=r["sys"], peak_mib=r["peak_mib"], load=load)
     msg = r["stderr"]
     wrote = os.path.exists(vv)
     if r["exit"] is None:

@@ -38,13 +38,13 @@ assert n == q["halo"]["tets"] and abs(dmin - q["halo"]["min_dihedral_deg"]) < 1e
 print(f"halo {n} tets, min dihedral {dmin:.2f} deg, {q['method']}, {q['seconds']['total']:.2f} s")
 # the optimiser's bound (cooperative, in process): no pass is started after it, so the Gmsh mesh
 # comes back unchanged; below the floor the variant is refused with one line, nothing written
-run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "t.vtu", "--json", "qt.json", "--optimize-seconds", "0.001",
+run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "t.vtu", "--json", "qt.json", "--optimize-seconds", "1e-9",
     "--min-dihedral", "0", "-q")
 qt = json.load(open("qt.json"))
 c0, c1 = qt["candidates"][:2]
 assert c1["name"] == "gmsh delaunay + optimize" and c1["optimizer"]["passes"] == 0, qt["candidates"]
 assert c1["min_dihedral_deg"] == c0["min_dihedral_deg"] == qt["halo"]["min_dihedral_deg"] and c1["tets"] == c0["tets"], qt["candidates"]
-p = run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "t2.vtu", "--optimize-seconds", "0.001",
+p = run("remesh", "--halo", "h/halo.json", "--heart", "hv.vtu", "-o", "t2.vtu", "--optimize-seconds", "1e-9",
         "--min-dihedral", str(qt["halo"]["min_dihedral_deg"] + 0.5), expect=1)
 assert "below --min-dihedral" in p.stderr and p.stderr.count("\n") == 1 and not os.path.exists("t2.vtu"), p.stderr
 # openCARP output, readable by our own reader

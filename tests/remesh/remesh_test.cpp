@@ -3,16 +3,19 @@
 #include "geometry/atomic_file.h"
 #include "geometry/boundary.h"
 #include "geometry/errors.h"
+#include "geometry/io/read_mesh.h"
 #include "geometry/mesh_quality.h"
 #include "model_fixture.h"
 #include "remesh/bounded.h"
 #include "remesh/halo.h"
+#include "remesh/halo_cache.h"
 #include "remesh/remesh.h"
 #include "remesh/carve.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <array>
 #include <csignal>
 #include <cstdio>
@@ -173,6 +176,44 @@ TEST(Halo, SplitsTheModelIntoUnchangedCells) {
   EXPECT_EQ(p.cut[0].cells, p.halo_cells);
   EXPECT_EQ(c.dir.ball.radius, p.ball.radius);
   EXPECT_GE(p.reference.distance, p.clearance);
+}
+
+bool same_mesh(const TetMesh& a, const TetMesh& b) {
+  auto same = [](const auto& x, const auto& y) {
+    return x.rows() == y.rows() && x.cols() == y.cols() && std::memcmp(x.data(), y.data(), size_t(x.size()) * sizeof(*x.data())) == 0;
+  };
+  auto same_arrays = [&](const DataArrays& x, const DataArrays& y) {
+    if (x.size() != y.size()) return false;
+    for (auto i = x.begin(), j = y.begin(); i != x.end(); ++i, ++j)
+      if (i->first != j->first || !same(i->second, j->second)) return false;
+    return true;
+  };
+  return same(a.V, b.V) && same(a.T, b.T) && same(a.tag, b.tag) && same(a.fibre, b.fibre) && same(a.sheet, b.sheet) &&
+         same_arrays(a.point_data, b.point_data) && same_arrays(a.cell_data, b.cell_data);
+}
+
+TEST(Halo, BinaryCopiesReadAsTheVtuFiles) {
+  const Chain& c = chain();
+  // The folder's outer.bin / heart.bin give the meshes of outer.vtu / heart.vtu bit for bit.
+  EXPECT_TRUE(same_mesh(c.dir.outer, read_mesh("chain_halo/outer.vtu")));
+  EXPECT_TRUE(same_mesh(c.dir.heart, read_mesh("chain_halo/heart.vtu")));
+  EXPECT_FALSE(c.dir.outer.cell_data.empty());
+  EXPECT_FALSE(c.dir.heart.point_data.empty());
+  std::int64_t bytes = 0;
+  const TetMesh outer = read_mesh_cache("chain_halo/outer.bin", bytes);
+  EXPECT_TRUE(same_mesh(outer, c.dir.outer));
+  EXPECT_EQ(bytes, std::int64_t(std::filesystem::file_size("chain_halo/outer.vtu")));
+  // A copy whose VTU file changed size is not used; a truncated copy is refused.
+  std::filesystem::create_directories("cache_halo");
+  for (const char* f : {"halo.json", "outer.vtu", "heart.vtu", "boundary.vtp", "outer.bin", "heart.bin"})
+    std::filesystem::copy_file(std::string("chain_halo/") + f, std::string("cache_halo/") + f, std::filesystem::copy_options::overwrite_existing);
+  TetMesh changed = c.dir.outer;
+  changed.cell_data["extra"] = DataArray::Constant(changed.T.rows(), 1, 7.0);
+  write_mesh("cache_halo/outer.vtu", changed);
+  EXPECT_TRUE(same_mesh(read_halo_dir("cache_halo/halo.json").outer, read_mesh("cache_halo/outer.vtu")));
+  const std::string bin = read_file("cache_halo/heart.bin");
+  write_atomically("cache_halo/heart.bin", [&](std::ostream& os) { os << bin.substr(0, bin.size() / 2); });
+  EXPECT_THROW(read_halo_dir("cache_halo/halo.json"), FormatError);
 }
 
 TEST(Remesh, ConformsExactlyByIds) {

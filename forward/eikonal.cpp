@@ -8,6 +8,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
@@ -68,17 +69,23 @@ Csr node_tets(const Tets& T, const TetMetrics& m, long nv) {
   tbb::parallel_for(tbb::blocked_range<long>(0, T.rows()), [&](const tbb::blocked_range<long>& r) {
     for (long t = r.begin(); t < r.end(); ++t) active[t] = !m.row(t).hasNaN();
   });
+  // One part of the node range a thread: each scans every tet in order and writes only
+  // its own rows, so the rows are in tet order (the same CSR at any thread count).
+  const int parts = std::max(1, tbb::this_task_arena::max_concurrency());
+  auto in_part = [&](int p, auto&& f) {
+    const long lo = nv * p / parts, hi = nv * (p + 1) / parts;
+    for (long t = 0; t < T.rows(); ++t)
+      if (active[t])
+        for (int k = 0; k < 4; ++k)
+          if (T(t, k) >= lo && T(t, k) < hi) f(t, k);
+  };
   Csr c;
   c.start.assign(nv + 1, 0);
-  for (long t = 0; t < T.rows(); ++t)
-    if (active[t])
-      for (int k = 0; k < 4; ++k) ++c.start[T(t, k) + 1];
+  tbb::parallel_for(0, parts, [&](int p) { in_part(p, [&](long t, int k) { ++c.start[T(t, k) + 1]; }); });
   for (long i = 0; i < nv; ++i) c.start[i + 1] += c.start[i];
   c.items = BigArray<int>(std::size_t(c.start[nv]));
   std::vector<long> fill(c.start.begin(), c.start.end() - 1);
-  for (long t = 0; t < T.rows(); ++t)
-    if (active[t])
-      for (int k = 0; k < 4; ++k) c.items[fill[T(t, k)]++] = int(4 * t + k);
+  tbb::parallel_for(0, parts, [&](int p) { in_part(p, [&](long t, int k) { c.items[fill[T(t, k)]++] = int(4 * t + k); }); });
   return c;
 }
 
@@ -230,7 +237,8 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
     // The height bound: no plain offer below min T + the height of the node above the
     // face can exist, so against the live candidate. A factored correction can go below
     // it: then against the node's value of the last round, independent of scheduling.
-    const double bound = factored ? u[i] : cand[i].load(std::memory_order_relaxed);
+    const double ui = Tv[l]; // u[i]
+    const double bound = factored ? ui : cand[i].load(std::memory_order_relaxed);
     if (!(lower + tn.h[l] < bound)) return;
     ++evaluated;
     const eikonal_detail::LocalGram lg = eikonal_detail::local_gram(K.k[t], l);
@@ -240,12 +248,11 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
     int cs = -1;
     if (factored) {
       const int f[3] = {tv[o3[0]], tv[o3[1]], tv[o3[2]]};
-      const double x[3] = {V(i, 0), V(i, 1), V(i, 2)};
       // The skip bound compares with the node's value of the last round (not the live
       // candidate), so which corrections are made does not depend on scheduling.
-      cs = factor_correct(c, u[i], K.k[t], lg, &metrics(t, 0), x, f, Tf, fctx);
+      cs = factor_correct(c, ui, K.k[t], lg, &metrics(t, 0), &V(i, 0), f, Tf, fctx);
     }
-    if (c.t < u[i] && offer(i, c.t, cs) && marked[i].load(std::memory_order_relaxed) == 0 &&
+    if (c.t < ui && offer(i, c.t, cs) && marked[i].load(std::memory_order_relaxed) == 0 &&
         marked[i].exchange(1, std::memory_order_relaxed) == 0)
       touched_local().push_back(i);
   };

@@ -6,6 +6,8 @@
 
 #include <gmsh.h>
 
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
 #include <array>
 #include <cstring>
@@ -98,7 +100,9 @@ void canonicalize(RegionMesh& m, int n_fixed) {
   const long n = m.V.rows();
   std::vector<long> order(size_t(n - n_fixed));
   std::iota(order.begin(), order.end(), long(n_fixed));
-  std::sort(order.begin(), order.end(), [&](long a, long b) {
+  // Parallel sorts (tbb): every order here is total (ties broken by id, or equal elements
+  // that are the same bits), so the result does not depend on the thread count.
+  tbb::parallel_sort(order.begin(), order.end(), [&](long a, long b) {
     for (int d = 0; d < 3; ++d)
       if (m.V(a, d) != m.V(b, d)) return m.V(a, d) < m.V(b, d);
     return a < b;
@@ -119,7 +123,7 @@ void canonicalize(RegionMesh& m, int n_fixed) {
     while (!(b[1] < b[2] && b[1] < b[3])) b = {b[0], b[2], b[3], b[1]};
     tets[size_t(t)] = b;
   }
-  std::sort(tets.begin(), tets.end());
+  tbb::parallel_sort(tets.begin(), tets.end());
   for (size_t t = 0; t < tets.size(); ++t)
     for (int k = 0; k < 4; ++k) m.T(long(t), k) = tets[t][size_t(k)];
 }
@@ -156,7 +160,7 @@ std::string check_region(const RegionMesh& m, const Tris& boundary, const Points
     std::sort(a.begin(), a.end());
     faces.push_back({a[0], a[1], a[2], 1});
   }
-  std::sort(faces.begin(), faces.end());
+  tbb::parallel_sort(faces.begin(), faces.end());  // equal faces are equal bits: any order of them is the same
   for (size_t i = 0; i < faces.size();) {
     size_t j = i;
     int tets = 0, bnd = 0;

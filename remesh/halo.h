@@ -60,9 +60,9 @@ struct HaloParts {
 /// heart is within the clearance of the halo boundary.
 HaloParts carve_halo(const TetMesh& model, const TagTable& table, const HaloOptions& options);
 
-/// Writes DIR/outer.vtu, heart.vtu, the index maps (.nod/.eidx: int32 little-endian,
-/// meshtool style), boundary.vtp (the halo boundary, point_data "outer_id"), and
-/// DIR/halo.json (returned).
+/// Writes DIR/outer.vtu, heart.vtu, their binary copies outer.bin, heart.bin (remesh/halo_cache.h),
+/// the index maps (.nod/.eidx: int32 little-endian, meshtool style), boundary.vtp (the halo
+/// boundary, point_data "outer_id"), and DIR/halo.json (returned).
 nlohmann::ordered_json write_halo(const std::string& dir, const HaloParts& parts,
                                   const std::string& model_path, const TagTable& table);
 
@@ -78,7 +78,8 @@ struct HaloDir {
   int halo_tag = 0;
   std::string reference;           ///< the reference halo mesh file (remesh/morph.h), "" if none
 };
-/// Reads halo.json and the files it names (relative to its folder); checks that the
+/// Reads halo.json and the files it names (relative to its folder; the outer part and heart
+/// from their binary copies when those match the VTU files' sizes); checks that the
 /// boundary's points are outer points bit for bit. FormatError naming the file and key.
 HaloDir read_halo_dir(const std::string& halo_json);
 

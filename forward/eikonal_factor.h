@@ -51,10 +51,12 @@ struct FactorContext {
 };
 
 /// The factored correction of candidate c (node at x, face vertices f[3] with times Tf[3]
-/// and metric products lg, a tet with edge Gram matrix K and metric mt): for a source s of
-/// the vertices with a positive weight, adds T0_s(p*) − Σ wⱼ T0_s(xⱼ) (≤ 0: T0 is convex),
-/// i.e. interpolates u = T − T0_s linearly instead of T; with several such sources (where
-/// fronts meet) the smallest result. A source is used only where its factor describes the
+/// and metric products lg, a tet with edge Gram matrix K and metric mt): when every vertex
+/// with a positive weight carries the same source s, adds T0_s(p*) − Σ wⱼ T0_s(xⱼ) (≤ 0:
+/// T0 is convex), i.e. interpolates u = T − T0_s linearly instead of T. Where vertices of
+/// several sources meet (fronts meeting, the neighbouring nodes of a stimulated region)
+/// the update stays plain: mixing sources there made a stimulated face's plane wave
+/// 1.3 ms early (session 6). A source is used only where its factor describes the
 /// local front: the tet's metric within `metric_tol` of the source's (Frobenius,
 /// relative), and the characteristic x − p* within acos(min_cos) of the ray from the
 /// source (both in the source's metric); the corrected face value never goes below
@@ -67,21 +69,22 @@ struct FactorContext {
 inline int factor_correct(LocalMin& c, double best, const TetGram& K, const LocalGram& lg,
                           const double* mt, const double* x, const int* f, const double* Tf,
                           const FactorContext& fc) {
-  int cand[3], nc = 0, heavy = 0, npos = 0;
+  int heavy = 0, npos = 0;
   for (int j = 0; j < 3; ++j) {
     if (c.w[j] > c.w[heavy]) heavy = j;
     npos += c.w[j] > 0;
   }
   const int fallback = fc.nf[f[heavy]].s;
   if (npos < 2) return fallback; // a vertex minimiser: no correction (and no other factor read)
+  // One source s for every vertex with a positive weight, or no correction.
+  const int s = fallback;
   double rmin = kInf;
-  for (int j = 0; j < 3; ++j) {
-    if (!(c.w[j] > 0)) continue;
-    const NodeFactor& n = fc.nf[f[j]];
-    rmin = std::min(rmin, n.r);
-    if (n.s >= 0 && n.s != (nc > 0 ? cand[0] : -1) && n.s != (nc > 1 ? cand[1] : -1)) cand[nc++] = n.s;
-  }
-  if (nc == 0) return fallback;
+  for (int j = 0; j < 3; ++j)
+    if (c.w[j] > 0) {
+      const NodeFactor& n = fc.nf[f[j]];
+      if (n.s != s || s < 0) return fallback;
+      rmin = std::min(rmin, n.r);
+    }
   // Skip when rmin > 2d and c.t − 4·Σ wⱼ|xⱼ − p*|²/(2(rmin − d)) >= best, i.e.
   // δ(rmin − d) >= 2·D2 with δ = c.t − best > 0, D2 = Σ wⱼ Pⱼⱼ − |x − p*|² (tet metric),
   // on squares: A = δ·rmin − 2·D2 >= δ·d.
@@ -95,39 +98,30 @@ inline int factor_correct(LocalMin& c, double best, const TetGram& K, const Loca
       if (A >= 0 && A * A >= delta * delta * d2) return fallback;
     }
   }
+  const FactorSource& src = fc.sources[s];
+  const double* ms = src.metric.data();
+  const double e0 = mt[0] - ms[0], e1 = mt[1] - ms[1], e2 = mt[2] - ms[2], e3 = mt[3] - ms[3],
+               e4 = mt[4] - ms[4], e5 = mt[5] - ms[5];
+  const double diff = e0 * e0 + e3 * e3 + e5 * e5 + 2 * (e1 * e1 + e2 * e2 + e4 * e4);
+  if (!(diff <= fc.tol_norm2[s])) return fallback;
   const Points& V = fc.V;
-  double p[3] = {0, 0, 0};
+  double p[3] = {0, 0, 0}, lin = 0;
   for (int j = 0; j < 3; ++j)
-    if (c.w[j] > 0)
+    if (c.w[j] > 0) {
       for (int k = 0; k < 3; ++k) p[k] += c.w[j] * V(f[j], k);
+      lin += c.w[j] * fc.nf[f[j]].r;
+    }
   const double a[3] = {x[0] - p[0], x[1] - p[1], x[2] - p[2]};
-  const double min_cos = fc.min_cos, min_cos2 = min_cos * min_cos;
-  double corr = 0;
-  int used = fallback;
-  for (int q = 0; q < nc; ++q) {
-    const FactorSource& src = fc.sources[cand[q]];
-    const double* ms = src.metric.data();
-    const double e0 = mt[0] - ms[0], e1 = mt[1] - ms[1], e2 = mt[2] - ms[2], e3 = mt[3] - ms[3],
-                 e4 = mt[4] - ms[4], e5 = mt[5] - ms[5];
-    const double diff = e0 * e0 + e3 * e3 + e5 * e5 + 2 * (e1 * e1 + e2 * e2 + e4 * e4);
-    if (!(diff <= fc.tol_norm2[cand[q]])) continue;
-    const double b[3] = {x[0] - src.x0.x(), x[1] - src.x0.y(), x[2] - src.x0.z()};
-    const double aa = quad(ms, a[0], a[1], a[2]), bb = quad(ms, b[0], b[1], b[2]);
-    const double ab = ms[0] * a[0] * b[0] + ms[3] * a[1] * b[1] + ms[5] * a[2] * b[2] +
-                      ms[1] * (a[0] * b[1] + a[1] * b[0]) + ms[2] * (a[0] * b[2] + a[2] * b[0]) +
-                      ms[4] * (a[1] * b[2] + a[2] * b[1]);
-    // ab >= min_cos·sqrt(aa·bb), on squares when min_cos >= 0.
-    if (min_cos >= 0 ? !(ab >= 0 && ab * ab >= min_cos2 * aa * bb) : !(ab >= min_cos * std::sqrt(aa * bb)))
-      continue;
-    double lin = 0;
-    for (int j = 0; j < 3; ++j)
-      if (c.w[j] > 0) {
-        const NodeFactor& n = fc.nf[f[j]];
-        lin += c.w[j] * (n.s == cand[q] ? n.r : source_distance(src, V(f[j], 0), V(f[j], 1), V(f[j], 2)));
-      }
-    const double e = std::min(source_distance(src, p[0], p[1], p[2]) - lin, 0.0);
-    if (e < corr) corr = e, used = cand[q];
-  }
+  const double b[3] = {x[0] - src.x0.x(), x[1] - src.x0.y(), x[2] - src.x0.z()};
+  const double aa = quad(ms, a[0], a[1], a[2]), bb = quad(ms, b[0], b[1], b[2]);
+  const double ab = ms[0] * a[0] * b[0] + ms[3] * a[1] * b[1] + ms[5] * a[2] * b[2] +
+                    ms[1] * (a[0] * b[1] + a[1] * b[0]) + ms[2] * (a[0] * b[2] + a[2] * b[0]) +
+                    ms[4] * (a[1] * b[2] + a[2] * b[1]);
+  // ab >= min_cos·sqrt(aa·bb), on squares when min_cos >= 0.
+  const double min_cos = fc.min_cos;
+  if (min_cos >= 0 ? !(ab >= 0 && ab * ab >= min_cos * min_cos * aa * bb) : !(ab >= min_cos * std::sqrt(aa * bb)))
+    return fallback;
+  const double corr = std::min(source_distance(src, p[0], p[1], p[2]) - lin, 0.0);
   if (corr < 0) {
     // T is 1-Lipschitz in the tet's metric: T(p*) >= Tj − |p* − xj|. The corrected face
     // value face + corr is raised to that floor only where Tj − face − corr > |p* − xj|.
@@ -142,7 +136,7 @@ inline int factor_correct(LocalMin& c, double best, const TetGram& K, const Loca
     }
     c.t += std::max(corr, std::min(floor - face, 0.0));
   }
-  return used;
+  return s;
 }
 
 } // namespace ecgtwin::eikonal_detail

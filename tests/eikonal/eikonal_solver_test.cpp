@@ -123,8 +123,10 @@ TEST(Eikonal, SeveralSourcesAreTheMinimumOfSingleSources) {
   long far = 0, exact = 0;
   for (long i = 0; i < m.V.rows(); ++i) {
     const double mn = std::min(ta[i], tb[i]);
-    // Never later than either front; within the discretisation error everywhere.
-    EXPECT_LE(tab[i], mn * (1 + 1e-9) + 1e-9) << "node " << i;
+    // Never later than either front (to a few acceptance tolerances, 1e-9·T + 1e-9 ms:
+    // where the fronts meet a face mixing both sources takes the plain update, and a drop
+    // below the tolerance is not propagated); within the discretisation error everywhere.
+    EXPECT_LE(tab[i], mn * (1 + 4e-9) + 4e-9) << "node " << i << " excess " << (tab[i] - mn);
     EXPECT_GT(tab[i], 0.97 * mn - 1e-9) << "node " << i;
     if (std::abs(ta[i] - tb[i]) > 3) { // away from where the fronts meet
       ++far;

@@ -5,9 +5,13 @@
 //    with the plain scheme (linear interpolation of T) and the factored one (T = T0 + u,
 //    T0 the exact distance from x0 in the medium's metric, u interpolated);
 //  - a plane wave T(x) = n·x / sqrt(nᵀ D n), which linear interpolation represents
-//    exactly, so the exact local solver must reproduce it to rounding.
+//    exactly, so the exact local solver must reproduce it to rounding;
+//  - a stimulated face through compute_activation (every stimulated node a factor source,
+//    as `ecgtwin eikonal` makes them): the plane wave T = x / sqrt(D_xx) from x = 0.
+#include "forward/eikonal_activation.h"
 #include "forward/eikonal_verification.h"
 #include "geometry/make_block.h"
+#include "geometry/tag_table.h"
 
 #include <gtest/gtest.h>
 
@@ -152,6 +156,49 @@ TEST(EikonalVerification, PlaneWaveIsExact) {
   }
   const Eigen::VectorXd t = solve_eikonal(m.V, m.T, metrics, init);
   EXPECT_LT((t - exact).cwiseAbs().maxCoeff(), 1e-7);
+}
+
+TEST(EikonalVerification, StimulatedFaceGivesThePlaneWaveWithTheFactoredScheme) {
+  // Every node of the face x = 0 stimulated at 0 ms; homogeneous fibres at an oblique
+  // angle, 0.6/0.4/0.2 m/s. Exact: T(x) = x / sqrt(D_xx) where the foot of x's metric
+  // perpendicular on the plane, x − (x/D_xx)·D e_x, lies inside the face (nearer the
+  // side walls the discrete front is later, the stencil being cut there).
+  const double size = 12;
+  TetMesh m = block(12, size);
+  const PointSource p = oblique_source(size);
+  m.fibre = p.fibre.transpose().replicate(m.T.rows(), 1);
+  m.sheet = p.sheet.transpose().replicate(m.T.rows(), 1);
+  CvTable cv;
+  cv.tissues["myocardium"] = {p.vf, p.vs, p.vn};
+  StimulusSite face;
+  face.name = "face";
+  for (long i = 0; i < m.V.rows(); ++i)
+    if (m.V(i, 0) < 1e-9) face.nodes.push_back(i);
+  const Eigen::Matrix<double, 1, 6> mt = metric_from_velocities(p.fibre, p.sheet, p.vf, p.vs, p.vn);
+  Eigen::Matrix3d M;
+  M << mt(0), mt(1), mt(2), mt(1), mt(3), mt(4), mt(2), mt(4), mt(5);
+  const Eigen::Matrix3d D = M.inverse();
+  Eigen::VectorXd t[2];
+  for (const bool factored : {true, false}) {
+    ActivationOptions o;
+    o.factored = factored;
+    t[factored] = compute_activation(m, default_tag_table(), cv, {face}, o).time;
+    double lowest = 0;
+    long n = 0;
+    for (long i = 0; i < m.V.rows(); ++i) {
+      const Eigen::Vector3d x = m.V.row(i).transpose();
+      const Eigen::Vector3d foot = x - x.x() / D(0, 0) * D.col(0);
+      if (foot.y() < 0 || foot.y() > size || foot.z() < 0 || foot.z() > size) continue;
+      lowest = std::min(lowest, t[factored][i] - x.x() / std::sqrt(D(0, 0))), ++n;
+    }
+    ASSERT_GT(n, m.V.rows() / 4);
+    // Never early (mixing the face's point sources in one correction made the factored
+    // front 1.3 ms early on a 20 mm block).
+    EXPECT_GT(lowest, -1e-9) << (factored ? "factored" : "plain");
+  }
+  // A plane front keeps the plain update (exact for linear T, PlaneWaveIsExact): the
+  // factored scheme corrects nowhere here.
+  EXPECT_LT((t[1] - t[0]).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 } // namespace

@@ -12,3 +12,6 @@ foreach(dir ${HYPRE_INCLUDE_DIR} ${MPI_C_INCLUDE_DIRS})
   list(APPEND hypre_flags "-isystem" "${dir}")
 endforeach()
 set_source_files_properties(linear_solver.cpp PROPERTIES COMPILE_OPTIONS "${hypre_flags}")
+# The Eikonal rounds take millions of square roots of non-negative numbers: without errno
+# (which no code here reads) they are one instruction each, with the same results.
+set_source_files_properties(eikonal.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

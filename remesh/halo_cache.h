@@ -7,10 +7,16 @@
 /// longer has that size is not used (halo_io.cpp).
 #include "geometry/mesh.h"
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
 namespace ecgtwin {
+
+/// Asks the kernel for transparent huge pages on a large array not yet touched ([p, p +
+/// bytes), >= 8 MiB): far fewer page faults while it is filled (used for the halo folder's
+/// arrays and the assembled model). Advice only: ignored where unsupported.
+void advise_huge_pages(void* p, size_t bytes);
 
 /// Binary file (little-endian): "ECGTWIN-TETMESH1", int64 source_bytes, #V, #T, fibre rows,
 /// sheet rows, #point arrays, #cell arrays; float64 V (#V by 3, row-major), int32 T (#T by 4),

@@ -1,5 +1,7 @@
 #include "remesh/remesh.h"
 
+#include "remesh/halo_cache.h"
+
 #include "geometry/clearance.h"
 #include "geometry/errors.h"
 
@@ -214,8 +216,18 @@ RegionMesh mesh_halo(const HaloDir& halo, const TetMesh& heart, const RemeshOpti
   return best;
 }
 
-// The assembled model [outer | heart | halo]: `outer`'s arrays are grown in place (one
-// reallocation each; when `outer` was moved in, the outer part is not copied).
+// `a` with `rows` rows: its rows first, the rest uninitialised; a fresh array (huge pages
+// advised) rather than a reallocation, which glibc does by copying into 4 KiB pages anyway.
+template <class M> void grow_rows(M& a, long rows) {
+  M out(rows, a.cols());
+  advise_huge_pages(out.data(), size_t(out.size()) * sizeof(typename M::Scalar));
+  out.topRows(a.rows()) = a;
+  a = M();
+  a.swap(out);
+}
+
+// The assembled model [outer | heart | halo]: `outer`'s arrays grown for the heart and the
+// halo (one new array each; the outer part copied once).
 TetMesh assemble(TetMesh outer, const TetMesh& heart, const RegionMesh& best, const Frame& f, const HaloDir& halo) {
   const long no = outer.V.rows(), nho = heart.V.rows(), nto = outer.T.rows(), nth = heart.T.rows();
   const long nnew = best.V.rows() - f.nb, nht = best.T.rows(), nv = no + nho + nnew, nt = nto + nth + nht;
@@ -228,21 +240,21 @@ TetMesh assemble(TetMesh outer, const TetMesh& heart, const RegionMesh& best, co
   for (long i = 0; i < f.ns; ++i) id[size_t(i)] = halo.boundary_points(i);
   for (long i = 0; i < f.nh; ++i) id[size_t(f.ns + i)] = int(no) + f.hpts[size_t(i)];
   for (long i = f.nb; i < best.V.rows(); ++i) id[size_t(i)] = int(no + nho + i - f.nb);
-  m.V.conservativeResize(nv, 3);
+  grow_rows(m.V, nv);
   m.V.middleRows(no, nho) = heart.V;
   m.V.bottomRows(nnew) = best.V.bottomRows(nnew);
-  m.T.conservativeResize(nt, 4);
+  grow_rows(m.T, nt);
   m.T.middleRows(nto, nth) = (heart.T.array() + int(no)).matrix();
   for (long e = 0; e < nht; ++e)
     for (int k = 0; k < 4; ++k) m.T(nto + nth + e, k) = id[size_t(best.T(e, k))];
-  m.tag.conservativeResize(nt);
+  grow_rows(m.tag, nt);
   m.tag.segment(nto, nth) = heart.tag;
   m.tag.tail(nht).setConstant(halo.halo_tag);
   // Fibres/sheets: zero where a part has none (none at all if neither has them).
   for (auto [a, b] : {std::pair{&m.fibre, &heart.fibre}, std::pair{&m.sheet, &heart.sheet}}) {
     if (a->rows() == 0 && b->rows() == 0) continue;
     if (a->rows() != nto) *a = Vectors::Zero(nto, 3);
-    a->conservativeResize(nt, 3);
+    grow_rows(*a, nt);
     if (b->rows() == nth) a->middleRows(nto, nth) = *b;
     else a->middleRows(nto, nth).setZero();
     a->bottomRows(nht).setZero();
@@ -252,7 +264,7 @@ TetMesh assemble(TetMesh outer, const TetMesh& heart, const RegionMesh& best, co
     for (const auto& [name, arr] : b)
       if (!a.count(name)) a[name] = DataArray::Zero(na, arr.cols());
     for (auto& [name, arr] : a) {
-      arr.conservativeResize(na + nb + n_new, arr.cols());
+      grow_rows(arr, na + nb + n_new);
       const auto ib = b.find(name);
       if (ib != b.end()) arr.middleRows(na, nb) = ib->second;
       else arr.middleRows(na, nb).setZero();

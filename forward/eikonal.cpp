@@ -3,10 +3,12 @@
 #include "forward/eikonal_factor.h"
 #include "forward/eikonal_local.h"
 #include "geometry/errors.h"
+#include "geometry/huge_pages.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
@@ -22,9 +24,6 @@
 #include <thread>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 
 namespace ecgtwin {
 namespace {
@@ -49,9 +48,7 @@ struct BigArray {
     const std::size_t bytes = std::max<std::size_t>((n * sizeof(V) + align - 1) / align * align, align);
     p.reset(static_cast<V*>(std::aligned_alloc(align, bytes)));
     if (!p) throw std::bad_alloc();
-#if defined(MADV_HUGEPAGE)
-    madvise(p.get(), bytes, MADV_HUGEPAGE);
-#endif
+    advise_huge_pages(p.get(), bytes);
   }
   V& operator[](std::size_t i) { return p[i]; }
   const V& operator[](std::size_t i) const { return p[i]; }
@@ -59,13 +56,13 @@ struct BigArray {
 
 /// Compressed rows: the items of row i are items[start[i] .. start[i+1]).
 struct Csr {
-  std::vector<long> start;
+  HugeVector<long> start;
   BigArray<int> items{0};
 };
 
 /// Node -> incident active tets; an item is 4·t + l with l the node's local index in t.
 Csr node_tets(const Tets& T, const TetMetrics& m, long nv) {
-  std::vector<unsigned char> active(T.rows());
+  HugeVector<unsigned char> active(T.rows());
   tbb::parallel_for(tbb::blocked_range<long>(0, T.rows()), [&](const tbb::blocked_range<long>& r) {
     for (long t = r.begin(); t < r.end(); ++t) active[t] = !m.row(t).hasNaN();
   });
@@ -84,7 +81,7 @@ Csr node_tets(const Tets& T, const TetMetrics& m, long nv) {
   tbb::parallel_for(0, parts, [&](int p) { in_part(p, [&](long t, int k) { ++c.start[T(t, k) + 1]; }); });
   for (long i = 0; i < nv; ++i) c.start[i + 1] += c.start[i];
   c.items = BigArray<int>(std::size_t(c.start[nv]));
-  std::vector<long> fill(c.start.begin(), c.start.end() - 1);
+  HugeVector<long> fill(c.start.begin(), c.start.end() - 1);
   tbb::parallel_for(0, parts, [&](int p) { in_part(p, [&](long t, int k) { c.items[fill[T(t, k)]++] = int(4 * t + k); }); });
   return c;
 }
@@ -156,12 +153,16 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
   if (T.rows() >= (1L << 29)) throw UsageError("solve_eikonal: more than 2^29 tets");
   const std::clock_t c0 = std::clock();
   const auto w0 = std::chrono::steady_clock::now();
-  const Csr nt = node_tets(T, metrics, nv);
-  const auto K = tet_grams(V, T, metrics);
+  // The node->tet rows and the per-tet data are independent: built side by side.
+  Csr nt;
+  std::unique_ptr<TetGrams> grams;
+  tbb::parallel_invoke([&] { nt = node_tets(T, metrics, nv); },
+                       [&] { grams = std::make_unique<TetGrams>(tet_grams(V, T, metrics)); });
+  const TetGrams& K = *grams;
 
   Eigen::VectorXd u = initial;
-  std::vector<unsigned char> changed(nv, 0);
-  std::vector<std::atomic<unsigned char>> marked(nv);
+  HugeVector<unsigned char> changed(nv, 0);
+  HugeVector<std::atomic<unsigned char>> marked(nv);
   tbb::enumerable_thread_specific<std::vector<int>> touched_parts;
   auto touched_local = [&]() -> std::vector<int>& { return touched_parts.local(); };
   for (auto& a : marked) a.store(0, std::memory_order_relaxed);
@@ -175,7 +176,7 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
     if (u[i] < kInf) pending.push_back(int(i));
   // Factored scheme: the source of each node's value and T0 of that source at the node.
   const bool factored = !o.sources.empty();
-  std::vector<NodeFactor> nf;
+  HugeVector<NodeFactor> nf;
   auto factor_at = [&](int s, long i) {
     return NodeFactor{s < 0 ? 0.0 : source_distance(o.sources[s], V(i, 0), V(i, 1), V(i, 2)), s};
   };
@@ -202,9 +203,9 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
   const long max_rounds = o.max_rounds > 0 ? o.max_rounds : 20 * std::max(nv, 1L);
   // Candidates of the round: the smallest (time, source) offered to each node, written by
   // any thread (atomic minimum, a per-node lock for the pair); equal to u between rounds.
-  std::vector<std::atomic<double>> cand(nv);
-  std::vector<int> cand_src(nv, -1);
-  std::vector<std::atomic<unsigned char>> lock(nv);
+  HugeVector<std::atomic<double>> cand(nv);
+  HugeVector<int> cand_src(nv, -1);
+  HugeVector<std::atomic<unsigned char>> lock(nv);
   for (long i = 0; i < nv; ++i) cand[i].store(u[i], std::memory_order_relaxed), lock[i].store(0, std::memory_order_relaxed);
   if (factored)
     for (long i = 0; i < nv; ++i) cand_src[i] = nf[i].s;

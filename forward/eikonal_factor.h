@@ -3,6 +3,7 @@
 /// (EikonalOptions::sources; docs/forward_eikonal.md, Method).
 #include "forward/eikonal.h"
 #include "forward/eikonal_local.h"
+#include "geometry/huge_pages.h"
 
 #include <algorithm>
 #include <array>
@@ -34,12 +35,12 @@ inline double quad(const double* m, double dx, double dy, double dz) {
 /// factor, the sources, per source tol²·|M_s|²_F, and the guards' options.
 struct FactorContext {
   const Points& V;
-  const std::vector<NodeFactor>& nf;
+  const HugeVector<NodeFactor>& nf;
   const std::vector<FactorSource>& sources;
   std::vector<double> tol_norm2; ///< metric_tol² · |M_s|²_F per source
   double min_cos;
 
-  FactorContext(const Points& V_, const std::vector<NodeFactor>& nf_, const std::vector<FactorSource>& s,
+  FactorContext(const Points& V_, const HugeVector<NodeFactor>& nf_, const std::vector<FactorSource>& s,
                 double metric_tol, double min_cos_)
       : V(V_), nf(nf_), sources(s), min_cos(min_cos_) {
     for (const FactorSource& f : s) {

@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
-#include <sys/mman.h>
 
 namespace ecgtwin {
 
@@ -57,11 +56,6 @@ void get_arrays(Reader& r, DataArrays& arrays, std::int64_t n_arrays, long rows)
 }
 } // namespace
 
-void advise_huge_pages(void* p, size_t bytes) {
-  const size_t page = 4096, start = (reinterpret_cast<size_t>(p) + page - 1) & ~(page - 1);
-  const size_t end = (reinterpret_cast<size_t>(p) + bytes) & ~(page - 1);
-  if (bytes >= (size_t(8) << 20) && end > start) ::madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
-}
 
 void write_mesh_cache(const std::string& path, const TetMesh& m, std::int64_t source_bytes) {
   write_atomically(path, [&](std::ostream& os) {

@@ -5,6 +5,7 @@
 /// The copy is made from the VTU file as read back (read_mesh), so that a mesh read from
 /// either is the same bit for bit, and it records the VTU file's size: a copy whose VTU no
 /// longer has that size is not used (halo_io.cpp).
+#include "geometry/huge_pages.h" // advise_huge_pages, used with these arrays
 #include "geometry/mesh.h"
 
 #include <cstddef>
@@ -13,10 +14,6 @@
 
 namespace ecgtwin {
 
-/// Asks the kernel for transparent huge pages on a large array not yet touched ([p, p +
-/// bytes), >= 8 MiB): far fewer page faults while it is filled (used for the halo folder's
-/// arrays and the assembled model). Advice only: ignored where unsupported.
-void advise_huge_pages(void* p, size_t bytes);
 
 /// Binary file (little-endian): "ECGTWIN-TETMESH1", int64 source_bytes, #V, #T, fibre rows,
 /// sheet rows, #point arrays, #cell arrays; float64 V (#V by 3, row-major), int32 T (#T by 4),

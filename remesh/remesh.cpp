@@ -3,6 +3,7 @@
 #include "remesh/halo_cache.h"
 
 #include "geometry/clearance.h"
+#include "geometry/huge_pages.h"
 #include "geometry/errors.h"
 
 #include <chrono>

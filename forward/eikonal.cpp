@@ -164,7 +164,6 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
   HugeVector<unsigned char> changed(nv, 0);
   HugeVector<std::atomic<unsigned char>> marked(nv);
   tbb::enumerable_thread_specific<std::vector<int>> touched_parts;
-  auto touched_local = [&]() -> std::vector<int>& { return touched_parts.local(); };
   for (auto& a : marked) a.store(0, std::memory_order_relaxed);
   // Released: the nodes whose value changed in the last round. A round visits each tet
   // with a released vertex once and offers its other vertices their update from it;
@@ -210,18 +209,19 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
   if (factored)
     for (long i = 0; i < nv; ++i) cand_src[i] = nf[i].s;
   // Offers (t, s) to node i: kept if it is lexicographically smaller than the node's
-  // candidate, so the result does not depend on the order of the offers.
+  // candidate, so the result does not depend on the order of the offers. True if this
+  // offer was stored.
   auto offer = [&](int i, double t, int s) {
-    if (!(t <= cand[i].load(std::memory_order_relaxed))) return false;
+    double cur = cand[i].load(std::memory_order_relaxed);
+    if (!(t <= cur)) return false;
     if (!factored) {
-      double cur = cand[i].load(std::memory_order_relaxed);
       while (t < cur && !cand[i].compare_exchange_weak(cur, t, std::memory_order_relaxed)) {
       }
-      return t < cur || t == cur;
+      return t < cur; // cur: the value replaced (on success) or the smaller one found
     }
     for (int spin = 0; lock[i].exchange(1, std::memory_order_acquire); ++spin)
       if (spin > 64) std::this_thread::yield(); // the holder may have been descheduled
-    const double cur = cand[i].load(std::memory_order_relaxed);
+    cur = cand[i].load(std::memory_order_relaxed);
     const bool take = t < cur || (t == cur && s < cand_src[i]);
     if (take) cand[i].store(t, std::memory_order_relaxed), cand_src[i] = s;
     lock[i].store(0, std::memory_order_release);
@@ -255,7 +255,7 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
     }
     if (c.t < ui && offer(i, c.t, cs) && marked[i].load(std::memory_order_relaxed) == 0 &&
         marked[i].exchange(1, std::memory_order_relaxed) == 0)
-      touched_local().push_back(i);
+      touched_parts.local().push_back(i);
   };
   while (!pending.empty()) {
     if (st.rounds >= max_rounds)

@@ -147,23 +147,25 @@ BodySurfacePotentials body_surface_potentials(const TetMesh& model, const TagTab
   Eigen::VectorXi skin;
   out.skin = to_surface(model, boundary_of(model, all), &skin);
 
-  // One factorisation, grounded at the lead weights' reference node; batches of solves.
+  // One solver set-up, grounded at the lead weights' reference node; batches of solves
+  // (at most 2^24 values of V_m per batch: three such blocks live at once).
   const SparseMatrix K = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, lw.conductivities,
                                                                                    HeartPart::bulk));
   const SparseMatrix Ki = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, lw.conductivities,
                                                                                     HeartPart::intra));
   const long ref = electrode_index(lw, lw.reference);
-  const GroundedCholesky solver(K, int(lw.electrode_nodes[size_t(ref < 0 ? 0 : ref)]));
+  const auto solver = make_grounded_solver(K, int(lw.electrode_nodes[size_t(ref < 0 ? 0 : ref)]), o.solver);
+  out.solver = solver->name();
   const Eigen::Index N = model.V.rows(), S = skin.size();
   Eigen::MatrixXd phi(Eigen::Index(times.size()), S);
-  const Eigen::Index batch = 32;
+  const Eigen::Index batch = std::clamp<Eigen::Index>((Eigen::Index(1) << 24) / std::max<Eigen::Index>(N, 1), 1, 32);
   Eigen::MatrixXd vm = Eigen::MatrixXd::Constant(N, batch, ap.rest);
   for (Eigen::Index b0 = 0; b0 < Eigen::Index(times.size()); b0 += batch) {
     const Eigen::Index nb = std::min(batch, Eigen::Index(times.size()) - b0);
     for (Eigen::Index j = 0; j < nb; ++j)
       for (Eigen::Index h = 0; h < H; ++h)
         vm(lw.heart_nodes[size_t(h)], j) = ap.value(times[size_t(b0 + j)] - T[h], apd[h]);
-    const Eigen::MatrixXd x = solver.solve(-(Ki * vm.leftCols(nb)));
+    const Eigen::MatrixXd x = solver->solve(-(Ki * vm.leftCols(nb)));
     for (Eigen::Index j = 0; j < nb; ++j) {
       double r = 0;
       if (o.reference == "wct") r = (x(wct[0], j) + x(wct[1], j) + x(wct[2], j)) / 3;
@@ -189,6 +191,7 @@ void write_body_surface_potentials(const std::string& vtp_path, const std::strin
   j["mesh_hash"] = lw.mesh_hash;
   j["reference"] = o.reference;
   j["skin_nodes"] = b.skin.V.rows();
+  if (!b.solver.empty()) j["solver"] = b.solver;
   j["instants"] = json::array();
   for (const auto& in : b.instants) {
     json e = {{"name", in.name}, {"time_ms", in.time_ms}, {"kind", in.kind}};

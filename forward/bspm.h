@@ -1,8 +1,9 @@
 #pragma once
 /// Body-surface potential maps (BSPM): the potential on every skin node at chosen
-/// instants, by direct forward solves K φ = −K_i V_m(t) with one CHOLMOD factorisation of
-/// the model's bulk stiffness (the same set-up as the lead fields, leadfield.h), grounded
-/// at the lead weights' reference node. The instants are given in ms or as the extremum
+/// instants, by forward solves K φ = −K_i V_m(t) with one solver set-up for the model's
+/// bulk stiffness (CHOLMOD or AMG-preconditioned CG, linear_solver.h: the same set-up as
+/// the lead fields), grounded at the lead weights' reference node. With AMG no factor of
+/// the whole model is formed, so maps are made at any size the memory of CG allows. The instants are given in ms or as the extremum
 /// of a lead of the 12-lead ECG computed from the same lead weights ("R peak of II").
 #include "analysis/ecg.h"
 #include "forward/ap_template.h"
@@ -36,6 +37,7 @@ struct BspmOptions {
                                        ///< (average of the skin), "ground" (the lead weights' reference)
   double ecg_duration_ms = 600;        ///< ECG (and series) duration for the extremum search
   double ecg_dt_ms = 1;                ///< ECG sampling step for the extremum search
+  SolverOptions solver;                ///< CHOLMOD or AMG-CG (automatic: by model size)
 };
 
 /// One map: its name (the VTP array name), time and what defined it.
@@ -56,12 +58,14 @@ struct BodySurfacePotentials {
   Eigen::MatrixXf series;             ///< #samples by #skin nodes (mV) if series_dt_ms > 0, else empty
   double series_dt_ms = 0;
   analysis::Ecg ecg;                  ///< the 12-lead ECG used for the extrema (empty if none asked)
+  std::string solver;                 ///< "cholmod" or "amg" (the one used)
 };
 
 /// `activation` holds one time (ms) per model node (NaN where none), as for simulate_ecg.
 /// Throws AlgorithmError if the model is not the lead weights' (hash mismatch), if the
 /// reference needs electrodes R, L, F that the weights lack, or a lead is unknown;
-/// UsageError if no instant is asked or an instant is negative.
+/// UsageError if no instant is asked or an instant is negative; AlgorithmError (before
+/// allocating) if the solver's estimated memory exceeds options.solver's limit.
 BodySurfacePotentials body_surface_potentials(const TetMesh& model, const TagTable& tags,
                                               const LeadWeights& lw, const Eigen::VectorXd& activation,
                                               const ApTemplate& ap, const BspmOptions& options);

@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 
 namespace ecgtwin {
@@ -70,17 +72,15 @@ std::vector<char> outer_boundary_nodes(const TetMesh& model) {
 }
 } // namespace
 
-LeadWeights compute_lead_weights(const TetMesh& model, const TagTable& tags, const Conductivities& c,
-                                 const std::vector<ElectrodeSite>& sites, const LeadFieldOptions& o) {
-  LeadWeights lw;
-  lw.conductivities = c;
-  lw.mesh_hash = mesh_hash(model);
-  // Each electrode's node: the node of the model's outer boundary nearest to its position
-  // (an electrode sits on the skin; under a thin skin layer an interface node below it can
-  // be nearer than any skin node). It is off the model when that node is farther than
-  // max_offset_mm or, on a coarse mesh, than the longest edge of the tets around that node
-  // (a point on a skin triangle is within one edge).
-  const std::vector<char> on_boundary = outer_boundary_nodes(model);
+namespace {
+
+/// The model node of each electrode: the node of the model's outer boundary nearest to
+/// its position (an electrode sits on the skin; under a thin skin layer an interface node
+/// below it can be nearer than any skin node). It is off the model when that node is
+/// farther than max_offset_mm or, on a coarse mesh, than the longest edge of the tets
+/// around that node (a point on a skin triangle is within one edge).
+void place_electrodes(const TetMesh& model, const std::vector<char>& on_boundary,
+                      const std::vector<ElectrodeSite>& sites, const LeadFieldOptions& o, LeadWeights& lw) {
   for (const auto& s : sites) {
     Eigen::Index node = -1;
     double best = std::numeric_limits<double>::infinity();
@@ -104,29 +104,89 @@ LeadWeights compute_lead_weights(const TetMesh& model, const TagTable& tags, con
     lw.electrodes.push_back(s.name);
     lw.electrode_nodes.push_back(long(node));
   }
-  size_t ref = 0;
-  if (!o.reference.empty()) {
-    ref = std::find(lw.electrodes.begin(), lw.electrodes.end(), o.reference) - lw.electrodes.begin();
-    if (ref == lw.electrodes.size()) throw UsageError("reference electrode '" + o.reference + "' is not in the set");
-  }
-  lw.reference = lw.electrodes[ref];
+}
 
-  const SparseMatrix K = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, c, HeartPart::bulk));
-  const SparseMatrix Ki = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, c, HeartPart::intra));
+/// Index of the reference electrode of a set (the first if none is named).
+size_t reference_index(const LeadWeights& lw, const std::string& name, size_t set, size_t sets) {
+  if (name.empty()) return 0;
+  const size_t ref = size_t(std::find(lw.electrodes.begin(), lw.electrodes.end(), name) - lw.electrodes.begin());
+  if (ref == lw.electrodes.size())
+    throw UsageError("reference electrode '" + name + "' is not in the set" +
+                     (sets > 1 ? " " + std::to_string(set) : std::string()));
+  return ref;
+}
+
+std::vector<int> heart_nodes_of(const TetMesh& model, const TagTable& tags) {
   const std::vector<int> muscle = tags.of(std::vector<std::string>{"myocardium", "endocardium"});
   std::vector<char> is_heart(size_t(model.V.rows()), 0);
   for (Eigen::Index t = 0; t < model.T.rows(); ++t)
     if (std::binary_search(muscle.begin(), muscle.end(), model.tag[t]))
       for (int a = 0; a < 4; ++a) is_heart[size_t(model.T(t, a))] = 1;
+  std::vector<int> heart;
   for (Eigen::Index i = 0; i < model.V.rows(); ++i)
-    if (is_heart[size_t(i)]) lw.heart_nodes.push_back(int(i));
-  if (lw.heart_nodes.empty()) throw AlgorithmError("the model has no myocardium or endocardium tets");
+    if (is_heart[size_t(i)]) heart.push_back(int(i));
+  if (heart.empty()) throw AlgorithmError("the model has no myocardium or endocardium tets");
+  return heart;
+}
 
-  const auto solver = make_grounded_solver(K, int(lw.electrode_nodes[ref]), o.solver);
-  lw.solver = solver->name();
-  std::vector<int> nodes(lw.electrode_nodes.begin(), lw.electrode_nodes.end());
-  lw.W = lead_weights(lead_fields(*solver, nodes), Ki, lw.heart_nodes);
-  return lw;
+} // namespace
+
+std::vector<LeadWeights> compute_lead_weight_sets(const TetMesh& model, const TagTable& tags,
+                                                  const Conductivities& c,
+                                                  const std::vector<std::vector<ElectrodeSite>>& sets,
+                                                  const LeadFieldOptions& o) {
+  if (sets.empty()) throw UsageError("no electrode set given");
+  const std::vector<char> on_boundary = outer_boundary_nodes(model);
+  std::vector<LeadWeights> out(sets.size());
+  std::vector<size_t> refs(sets.size());
+  const std::string hash = mesh_hash(model);
+  for (size_t s = 0; s < sets.size(); ++s) {
+    out[s].conductivities = c;
+    out[s].mesh_hash = hash;
+    place_electrodes(model, on_boundary, sets[s], o, out[s]);
+    refs[s] = reference_index(out[s], o.reference, s, sets.size());
+    out[s].reference = out[s].electrodes[refs[s]];
+  }
+  const std::vector<int> heart = heart_nodes_of(model, tags);
+  const SparseMatrix K = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, c, HeartPart::bulk));
+  const SparseMatrix Ki = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, c, HeartPart::intra));
+  const int ground = int(out[0].electrode_nodes[refs[0]]);
+  const auto solver = make_grounded_solver(K, ground, o.solver);
+
+  // Every distinct electrode node once: first the first set's, in its order and as one
+  // batch (the single-set call's solve), then the others in batches of 16 (Z's memory).
+  std::vector<int> nodes;
+  std::map<long, Eigen::Index> row_of;
+  for (const auto& lw : out)
+    for (const long n : lw.electrode_nodes)
+      if (row_of.emplace(n, Eigen::Index(nodes.size())).second) nodes.push_back(int(n));
+  Eigen::MatrixXd Wg(Eigen::Index(nodes.size()), Eigen::Index(heart.size()));
+  const size_t first = std::set<long>(out[0].electrode_nodes.begin(), out[0].electrode_nodes.end()).size();
+  for (size_t b0 = 0; b0 < nodes.size();) {
+    const size_t b1 = b0 == 0 ? first : std::min(nodes.size(), b0 + 16);
+    const std::vector<int> part(nodes.begin() + long(b0), nodes.begin() + long(b1));
+    Wg.middleRows(Eigen::Index(b0), Eigen::Index(part.size())) = lead_weights(lead_fields(*solver, part), Ki, heart);
+    b0 = b1;
+  }
+  for (size_t s = 0; s < out.size(); ++s) {
+    LeadWeights& lw = out[s];
+    lw.solver = solver->name();
+    lw.heart_nodes = heart;
+    lw.W.resize(Eigen::Index(lw.electrode_nodes.size()), Eigen::Index(heart.size()));
+    const long ref_node = lw.electrode_nodes[refs[s]];
+    for (size_t e = 0; e < lw.electrode_nodes.size(); ++e) {
+      const auto row = Wg.row(row_of.at(lw.electrode_nodes[e]));
+      if (ref_node == ground) lw.W.row(Eigen::Index(e)) = row;
+      else if (lw.electrode_nodes[e] == ref_node) lw.W.row(Eigen::Index(e)).setZero();
+      else lw.W.row(Eigen::Index(e)) = row - Wg.row(row_of.at(ref_node));
+    }
+  }
+  return out;
+}
+
+LeadWeights compute_lead_weights(const TetMesh& model, const TagTable& tags, const Conductivities& c,
+                                 const std::vector<ElectrodeSite>& sites, const LeadFieldOptions& o) {
+  return std::move(compute_lead_weight_sets(model, tags, c, {sites}, o).front());
 }
 
 void write_lead_weights(const std::string& json_path, const LeadWeights& lw) {

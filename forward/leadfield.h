@@ -6,27 +6,46 @@
 /// the bidomain source J_i = -σ_i ∇V_m: φ_e = -Z_eᵀ K_i V_m = W V_m.
 #include "forward/linear_solver.h"
 
-#include <Eigen/CholmodSupport>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
 namespace ecgtwin {
 
-/// One sparse Cholesky factorisation (CHOLMOD supernodal, CHOLMOD's default ordering:
-/// it picks METIS nested dissection on 3-D meshes) of K with node `ground` held at 0,
-/// shared by every right-hand side of the model.
+/// Bytes of memory a solver may use when SolverOptions::memory_limit_bytes is 0: the
+/// system's available memory (MemAvailable of /proc/meminfo), bounded by the cgroup's
+/// memory.max when one is set; 0 if neither can be read (no limit is then applied).
+double available_memory_bytes();
+
+/// A solver's estimated peak (bytes) against `limit_bytes` (0: available_memory_bytes()).
+/// Throws AlgorithmError with both figures and `advice` if the estimate exceeds it, so
+/// that a model too large is refused before the allocation instead of being killed.
+void check_memory_estimate(const std::string& solver, double estimate_bytes, double limit_bytes,
+                           const std::string& advice);
+
+/// One sparse Cholesky factorisation (CHOLMOD supernodal through its 64-bit interface,
+/// CHOLMOD's default ordering: it picks METIS nested dissection on 3-D meshes) of K with
+/// node `ground` held at 0, shared by every right-hand side of the model. The symbolic
+/// analysis gives the factor's exact size before any numeric work: a factor that does
+/// not fit the memory limit is refused then (AlgorithmError with the estimate).
 class GroundedCholesky final : public GroundedSolver {
 public:
   /// Throws AlgorithmError if K is not positive definite once grounded (e.g. the mesh has
-  /// a part not connected to the ground node, or a tissue with zero conductivity).
-  GroundedCholesky(const SparseMatrix& K, int ground);
+  /// a part not connected to the ground node, or a tissue with zero conductivity), if the
+  /// factor would exceed `memory_limit_bytes` (0: available_memory_bytes()) or if CHOLMOD
+  /// runs out of memory or size.
+  GroundedCholesky(const SparseMatrix& K, int ground, double memory_limit_bytes = 0);
+  ~GroundedCholesky() override;
   /// Solves for #V by k right-hand sides (µA per node; the ground row is ignored).
   /// Returns potentials in mV, 0 at the ground node.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const override;
   std::string name() const override { return "cholmod"; }
+  double factor_bytes() const { return factor_bytes_; } ///< the estimate checked against the limit
 
 private:
-  std::unique_ptr<Eigen::CholmodSupernodalLLT<SparseMatrix>> llt_;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  double factor_bytes_ = 0;
 };
 
 /// #V by #E lead fields, column e for electrode node electrodes[e] (mV per µA). The

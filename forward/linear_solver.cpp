@@ -20,6 +20,12 @@
 namespace ecgtwin {
 namespace {
 
+// Peak memory of the AMG set-up and CG per non-zero of the stiffness matrix: the hypre
+// copy of the grounded matrix, the hierarchy (operator complexity about 1.6 with one
+// aggressive level) and interpolation; calibrated on the sample models with
+// /usr/bin/time -v (docs/forward_leadfield.md). Used only to refuse a set-up up front.
+constexpr double amg_bytes_per_nonzero = 150;
+
 // hypre is built on MPI. One process needs no mpirun: MPI_Init starts a singleton. The
 // OpenMPI defaults below (only if the user has not set them) keep it to the self
 // transport and quiet. MPI and hypre are finalised at exit, once.
@@ -117,6 +123,8 @@ GroundedAmg::GroundedAmg(const SparseMatrix& K, int ground, const SolverOptions&
     throw AlgorithmError("stiffness matrix is not positive definite once grounded: " + std::to_string(lost) +
                          " nodes are not connected to the ground node (is every part of the mesh connected "
                          "and every conductivity positive?)");
+  check_memory_estimate("AMG (BoomerAMG set-up of " + std::to_string(K.rows()) + " nodes)",
+                        amg_bytes_per_nonzero * double(K.nonZeros()), o.memory_limit_bytes, "");
   ensure_mpi();
   Impl& m = *impl_;
   m.options = o;
@@ -210,7 +218,7 @@ Eigen::MatrixXd GroundedAmg::solve(const Eigen::MatrixXd& rhs) const {
 std::unique_ptr<GroundedSolver> make_grounded_solver(const SparseMatrix& K, int ground, const SolverOptions& o) {
   const bool amg = o.kind == SolverKind::amg || (o.kind == SolverKind::automatic && K.rows() >= o.amg_from_nodes);
   if (amg) return std::make_unique<GroundedAmg>(K, ground, o);
-  return std::make_unique<GroundedCholesky>(K, ground);
+  return std::make_unique<GroundedCholesky>(K, ground, o.memory_limit_bytes);
 }
 
 } // namespace ecgtwin

@@ -26,6 +26,9 @@ struct SolverOptions {
   /// AMG: levels of aggressive coarsening. 1 halves set-up time and memory; CG needs
   /// about twice the iterations but each is half as costly (docs/forward_leadfield.md).
   int aggressive_levels = 1;
+  /// Refuse (AlgorithmError, before allocating) a set-up whose estimated peak exceeds
+  /// this many bytes; 0: the memory available (available_memory_bytes(), leadfield.h).
+  double memory_limit_bytes = 0;
 };
 
 /// "auto", "cholmod" or "amg"; throws UsageError otherwise.

@@ -12,6 +12,8 @@ void verb_bspm(CLI::App& app) {
   struct Opts {
     std::string model, weights, activation, map, ap, series;
     std::vector<std::string> at;
+    std::string solver = "auto";
+    double memory_gib = 0;
     BspmOptions bspm;
   };
   auto o = std::make_shared<Opts>();
@@ -32,6 +34,12 @@ void verb_bspm(CLI::App& app) {
   sub->add_option("--series-dt", o->bspm.series_dt_ms, "Series step (ms; default --dt when --series is given)");
   sub->add_option("--duration", o->bspm.ecg_duration_ms, "ECG/series duration (ms)")->capture_default_str();
   sub->add_option("--dt", o->bspm.ecg_dt_ms, "ECG step for the extremum search (ms)")->capture_default_str();
+  sub->add_option("--solver", o->solver, "Linear solver: cholmod (direct), amg (hypre BoomerAMG + CG), auto (amg from "
+                  "100000 nodes)")->check(CLI::IsMember({"auto", "cholmod", "amg"}))->capture_default_str();
+  sub->add_option("--solver-tol", o->bspm.solver.rel_tol, "amg: relative residual per map")
+      ->check(CLI::Range(1e-16, 1e-6))->capture_default_str();
+  sub->add_option("--memory-limit", o->memory_gib, "GiB the solver may use (0: the memory available); exit 1 above")
+      ->check(CLI::NonNegativeNumber);
   add_tags(sub, *c);
   add_output(sub, *c, "Skin surface with the maps (VTP); the instants go beside it as <stem>.json");
   add_threads(sub, *c);
@@ -42,6 +50,8 @@ void verb_bspm(CLI::App& app) {
     for (const auto& s : o->at) o->bspm.extrema.push_back(parse_lead_extremum(s));
     if (!o->series.empty() && !(o->bspm.series_dt_ms > 0)) o->bspm.series_dt_ms = o->bspm.ecg_dt_ms;
     if (o->series.empty()) o->bspm.series_dt_ms = 0;
+    o->bspm.solver.kind = parse_solver_kind(o->solver);
+    o->bspm.solver.memory_limit_bytes = o->memory_gib * 1073741824.0;
     const LeadWeights lw = read_lead_weights(o->weights);
     const ApTemplate ap = o->ap.empty() ? ApTemplate{} : read_ap_template(o->ap);
     const Eigen::VectorXd T = read_model_activation(o->activation, o->map, lw);

@@ -12,7 +12,8 @@ void verb_leadfield(CLI::App& app) {
     std::vector<std::string> remove;
     std::string save_conductivity;
     std::string solver = "auto";
-    double tol = 1e-10;
+    double tol = 1e-10, memory_gib = 0;
+    std::vector<std::pair<std::string, std::string>> sets;
   };
   auto o = std::make_shared<Opts>();
   auto* sub = app.add_subcommand("leadfield", "Lead weights W (electrodes x heart nodes, phi = W Vm) of a model");
@@ -31,6 +32,10 @@ void verb_leadfield(CLI::App& app) {
   sub->add_option("--solver-tol", o->tol, "amg: relative residual per lead field")
       ->check(CLI::Range(1e-16, 1e-6))
       ->capture_default_str();
+  sub->add_option("--memory-limit", o->memory_gib, "GiB the solver may use (0: the memory available); exit 1 above")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--set", o->sets, "Another electrode set and its output: ELECTRODES.json LF.json (repeatable; one "
+                                    "solver set-up for all sets)");
   add_tags(sub, *c);
   add_output(sub, *c, "Lead weights metadata lf.json (W goes beside it as lf.npy)");
   add_threads(sub, *c);
@@ -47,9 +52,14 @@ void verb_leadfield(CLI::App& app) {
     lo.reference = o->reference;
     lo.solver.kind = parse_solver_kind(o->solver);
     lo.solver.rel_tol = o->tol;
+    lo.solver.memory_limit_bytes = o->memory_gib * 1073741824.0;
+    std::vector<std::vector<ElectrodeSite>> sets = {sites};
+    for (const auto& [electrodes, output] : o->sets) sets.push_back(read_electrode_sites(electrodes));
     log(*c, "leadfield", std::to_string(model.V.rows()) + " nodes, " + std::to_string(sites.size()) + " electrodes");
-    const LeadWeights lw = compute_lead_weights(model, tags, cond, sites, lo);
+    const std::vector<LeadWeights> all = compute_lead_weight_sets(model, tags, cond, sets, lo);
+    const LeadWeights& lw = all.front();
     log(*c, "leadfield", "solver " + lw.solver);
+    for (size_t s = 1; s < all.size(); ++s) write_lead_weights(o->sets[s - 1].second, all[s]);
     write_lead_weights(c->output, lw);
     if (!o->save_conductivity.empty()) write_conductivities(o->save_conductivity, cond);
     log(*c, "leadfield", "wrote " + c->output + " (" + std::to_string(lw.W.rows()) + " x " +

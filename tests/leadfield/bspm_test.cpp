@@ -132,3 +132,29 @@ TEST(Bspm, Refusals) {
   EXPECT_DOUBLE_EQ(x.from_ms, 20.5);
   EXPECT_DOUBLE_EQ(x.to_ms, 80);
 }
+
+// Maps without a factorisation of the whole model: AMG-preconditioned CG gives the
+// CHOLMOD maps to its tolerance, with the same instants and skin.
+TEST(Bspm, AmgMapsEqualCholmodMaps) {
+  Fixture f;
+  BspmOptions o;
+  o.times_ms = {12, 35, 70, 250};
+  o.extrema = {parse_lead_extremum("II:max")};
+  o.solver.kind = SolverKind::cholmod;
+  const BodySurfacePotentials direct = body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, ApTemplate{}, o);
+  o.solver.kind = SolverKind::amg;
+  o.solver.rel_tol = 1e-10;
+  const BodySurfacePotentials amg = body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, ApTemplate{}, o);
+  EXPECT_EQ(direct.solver, "cholmod");
+  EXPECT_EQ(amg.solver, "amg");
+  ASSERT_EQ(amg.maps.rows(), direct.maps.rows());
+  ASSERT_EQ(amg.maps.cols(), direct.maps.cols());
+  const double scale = direct.maps.cwiseAbs().maxCoeff();
+  ASSERT_GT(scale, 1e-3);
+  EXPECT_LT((amg.maps - direct.maps).cwiseAbs().maxCoeff(), 1e-7 * scale);
+  EXPECT_FALSE(amg.maps == direct.maps); // two solvers really ran
+  // A memory limit below the factor's size refuses the direct solver up front.
+  o.solver.kind = SolverKind::cholmod;
+  o.solver.memory_limit_bytes = 1e3;
+  EXPECT_THROW(body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, ApTemplate{}, o), AlgorithmError);
+}

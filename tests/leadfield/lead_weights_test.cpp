@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <random>
 #include <gtest/gtest.h>
 
 using namespace ecgtwin;
@@ -89,4 +90,49 @@ TEST(LeadWeights, NpyRejectsTruncatedData) {
   std::ofstream("bad.npy", std::ios::binary).write(s.data(), std::streamsize(s.size() - 8));
   EXPECT_THROW(read_npy("bad.npy"), FormatError);
   std::remove("bad.npy");
+}
+
+// Several electrode sets in one call: the first set's W is the single call's, byte for
+// byte; a set with another reference (random positions on the ball) equals its own call
+// to rounding (CHOLMOD) or the tolerance (AMG).
+TEST(LeadWeights, SetsShareOneSolverAndEqualSeparateCalls) {
+  const TetMesh m = heart_in_ball();
+  const TagTable tags = default_tag_table();
+  const Conductivities c = conductivity_table("study-a");
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0, 1);
+  std::vector<std::vector<ElectrodeSite>> sets = {sites_on(m)};
+  for (int s = 0; s < 3; ++s) {
+    auto moved = sites_on(m);
+    for (auto& e : moved)
+      if (s == 0 ? e.name != "R" : true) e.xyz = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized() * 50.0;
+    sets.push_back(moved);
+  }
+  for (const SolverKind kind : {SolverKind::cholmod, SolverKind::amg}) {
+    LeadFieldOptions o;
+    o.solver.kind = kind;
+    const std::vector<LeadWeights> all = compute_lead_weight_sets(m, tags, c, sets, o);
+    ASSERT_EQ(all.size(), sets.size());
+    for (size_t s = 0; s < sets.size(); ++s) {
+      const LeadWeights one = compute_lead_weights(m, tags, c, sets[s], o);
+      EXPECT_EQ(all[s].electrode_nodes, one.electrode_nodes);
+      EXPECT_EQ(all[s].heart_nodes, one.heart_nodes);
+      EXPECT_EQ(all[s].reference, one.reference);
+      const double scale = one.W.cwiseAbs().maxCoeff();
+      ASSERT_GT(scale, 0);
+      const double tol = kind == SolverKind::cholmod ? 1e-10 : 1e-8;
+      // The first set: the same solves in the same batch. AMG solves column by column, so
+      // a later set with the same ground is byte-identical too; CHOLMOD's blocked
+      // triangular solves round differently in another batch.
+      const bool same_ground = all[s].electrode_nodes[0] == all[0].electrode_nodes[0];
+      if (s == 0 || (same_ground && kind == SolverKind::amg))
+        EXPECT_TRUE(all[s].W == one.W) << "set " << s;
+      else
+        EXPECT_LT((all[s].W - one.W).cwiseAbs().maxCoeff(), tol * scale) << "set " << s;
+    }
+  }
+  LeadFieldOptions bad;
+  bad.reference = "V9";
+  EXPECT_THROW(compute_lead_weight_sets(m, tags, c, sets, bad), UsageError);
+  EXPECT_THROW(compute_lead_weight_sets(m, tags, c, {}, {}), UsageError);
 }

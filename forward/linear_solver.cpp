@@ -20,10 +20,12 @@
 namespace ecgtwin {
 namespace {
 
-// Peak memory of the AMG set-up and CG per non-zero of the stiffness matrix: the hypre
-// copy of the grounded matrix, the hierarchy (operator complexity about 1.6 with one
-// aggressive level) and interpolation; calibrated on the sample models with
-// /usr/bin/time -v (docs/forward_leadfield.md). Used only to refuse a set-up up front.
+// Memory of the AMG set-up and CG per non-zero of the stiffness matrix (the hypre copy
+// of the grounded matrix, the hierarchy at operator complexity ~1.2 with one aggressive
+// level, interpolation, CG vectors). The 1M-node block benchmark peaks at 3.98 GiB for
+// 15M non-zeros, 285 bytes each including the assembly's triplets and K_i
+// (docs/forward_leadfield.md); the solver's own share is about half. Used only to
+// refuse, up front, a set-up that cannot fit.
 constexpr double amg_bytes_per_nonzero = 150;
 
 // hypre is built on MPI. One process needs no mpirun: MPI_Init starts a singleton. The

@@ -26,7 +26,7 @@ def run(*args, expect=0):
 def refused(*args, out):
     p = run(*args, expect=1)
     lines = p.stderr.strip().split("\n")
-    assert len(lines) == 1 and "needs an estimated" in lines[0] and "GiB" in lines[0], p.stderr
+    assert len(lines) == 1 and "needs an estimated" in lines[0] and "iB" in lines[0], p.stderr
     assert not os.path.exists(out), out
     return lines[0]
 

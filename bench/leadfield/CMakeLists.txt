@@ -1,5 +1,7 @@
 # Lead-field benchmarks (JSON on stdout): set-up and 9 solves on a ~1M-node block model,
 # a 600 ms ECG from the lead weights vs one forward solve per sample (bench_leadfield.cpp),
-# and the six tissue removals on a model (tissue_removal.py). See docs/forward_leadfield.md.
+# the six tissue removals on a model (tissue_removal.py), and the electrode experiment's
+# sets in one call vs separate calls and bspm per solver (sets_and_bspm.py). See
+# docs/forward_leadfield.md.
 add_executable(bench_leadfield bench_leadfield.cpp)
 target_link_libraries(bench_leadfield PRIVATE ecgtwin::forward nlohmann_json::nlohmann_json TBB::tbb)

@@ -63,11 +63,12 @@ diff, span = np.abs(pa - pc).max(), np.ptp(pc)
 print(f"bspm amg vs cholmod: max abs difference {diff:.3e} mV, range {span:.3f} mV")
 assert span > 0.01 and diff < 1e-6 * span and diff > 0, (diff, span)
 
-# Two more electrode sets: the layout shifted by +-5 mm along the body axis (re-placed on
-# the skin by the node search), so every electrode and the reference move.
+# Two more electrode sets: the layout shifted by +-25 mm along the body axis (re-placed on
+# the skin by the node search; more than the sample's skin edges), so the electrodes and
+# the reference move to other nodes.
 base = json.load(open("el.json"))
 sets = []
-for k, dz in enumerate((5.0, -5.0)):
+for k, dz in enumerate((25.0, -25.0)):
     e = json.loads(json.dumps(base))
     for el in e["electrodes"]:
         el["xyz"][2] += dz
@@ -85,6 +86,8 @@ for solver in ("cholmod", "amg"):
         run("leadfield", m, "--electrodes", s, "--solver", solver, "-o", f"one{k}_{solver}.json", "-q")
         a, b = json.load(open(f"all{k}_{solver}.json")), json.load(open(f"one{k}_{solver}.json"))
         assert a["electrodes"] == b["electrodes"] and a["reference"] == b["reference"], (a["electrodes"], b["electrodes"])
+        ref_node = a["electrodes"][0]["node"]
+        assert ref_node != json.load(open(f"one_{solver}.json"))["electrodes"][0]["node"], "the reference did not move"
         Wa, Wb = np.load(f"all{k}_{solver}.npy"), np.load(f"one{k}_{solver}.npy")
         rel = np.abs(Wa - Wb).max() / np.abs(Wb).max()
         print(f"{solver} set {k}: one call vs its own call, max rel. difference {rel:.2e}")

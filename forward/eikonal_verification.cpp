@@ -1,4 +1,5 @@
 #include "forward/eikonal_verification.h"
+#include "geometry/make_block.h"
 
 #include <cmath>
 #include <limits>
@@ -82,6 +83,125 @@ std::vector<BandError> band_errors(const Points& V, const Eigen::VectorXd& compu
   for (auto& x : b)
     if (x.count > 0) x.mean_rel /= double(x.count);
   return b;
+}
+
+} // namespace ecgtwin
+
+namespace ecgtwin {
+namespace {
+
+/// splitmix64: a small generator whose sequence is fixed by its definition.
+struct Mix {
+  std::uint64_t s;
+  double uniform() { // [0, 1)
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  }
+};
+
+Eigen::Vector3d unit_vector(Mix& g) {
+  for (;;) {
+    const Eigen::Vector3d v(2 * g.uniform() - 1, 2 * g.uniform() - 1, 2 * g.uniform() - 1);
+    if (v.norm() > 0.1 && v.norm() <= 1) return v.normalized();
+  }
+}
+
+Eigen::Matrix3d case_metric(const FrontsCase& c) {
+  const auto m = metric_from_velocities(c.fibre, c.sheet, c.vf, c.vs, c.vn);
+  Eigen::Matrix3d M;
+  M << m(0), m(1), m(2), m(1), m(3), m(4), m(2), m(4), m(5);
+  return M;
+}
+
+} // namespace
+
+FrontsCase fronts_case(std::uint64_t seed, const Eigen::Vector3d& size, double h, int stimuli,
+                       double max_ratio, double max_onset) {
+  Mix g{seed * 0x2545F4914F6CDD1Dull + 1};
+  FrontsCase c;
+  c.h = h;
+  BlockOptions bo;
+  bo.nx = int(std::lround(size.x() / h)), bo.ny = int(std::lround(size.y() / h)), bo.nz = int(std::lround(size.z() / h));
+  bo.size = size;
+  c.mesh = make_block(bo);
+  c.fibre = unit_vector(g);
+  Eigen::Vector3d s = unit_vector(g);
+  while (std::abs(s.dot(c.fibre)) > 0.95) s = unit_vector(g);
+  c.sheet = (s - s.dot(c.fibre) * c.fibre).normalized();
+  const double ratio = 1 + (max_ratio - 1) * g.uniform();
+  c.vn = 0.2;
+  c.vf = ratio * c.vn;
+  c.vs = c.vn + (c.vf - c.vn) * g.uniform();
+  c.mesh.fibre = c.fibre.transpose().replicate(c.mesh.T.rows(), 1);
+  c.mesh.sheet = c.sheet.transpose().replicate(c.mesh.T.rows(), 1);
+  for (int k = 0; k < stimuli; ++k) {
+    long id[3];
+    const int n[3] = {bo.nx, bo.ny, bo.nz};
+    for (int d = 0; d < 3; ++d) id[d] = std::min<long>(n[d], std::lround(g.uniform() * size[d] / h));
+    c.nodes.push_back(id[0] + long(bo.nx + 1) * (id[1] + long(bo.ny + 1) * id[2]));
+    c.onsets.push_back(max_onset * g.uniform());
+  }
+  return c;
+}
+
+FrontsExact fronts_exact(const FrontsCase& c) {
+  const Eigen::Matrix3d M = case_metric(c);
+  FrontsExact e;
+  e.time = Eigen::VectorXd::Constant(c.mesh.V.rows(), std::numeric_limits<double>::infinity());
+  e.first.assign(c.mesh.V.rows(), -1);
+  for (std::size_t k = 0; k < c.nodes.size(); ++k) {
+    const Eigen::Vector3d x0 = c.mesh.V.row(c.nodes[k]).transpose();
+    for (long i = 0; i < c.mesh.V.rows(); ++i) {
+      const Eigen::Vector3d d = c.mesh.V.row(i).transpose() - x0;
+      const double t = c.onsets[k] + std::sqrt(d.dot(M * d));
+      if (t < e.time[i]) e.time[i] = t, e.first[i] = int(k);
+    }
+  }
+  return e;
+}
+
+Eigen::VectorXd fronts_exact_single(const FrontsCase& c, int k) {
+  FrontsCase one;
+  one.fibre = c.fibre, one.sheet = c.sheet, one.vf = c.vf, one.vs = c.vs, one.vn = c.vn;
+  one.mesh.V = c.mesh.V;
+  one.nodes = {c.nodes[k]};
+  one.onsets = {c.onsets[k]};
+  return fronts_exact(one).time;
+}
+
+FrontsScore fronts_score(const FrontsCase& c, const FrontsExact& e, const Eigen::VectorXd& computed) {
+  const double inf = std::numeric_limits<double>::infinity();
+  FrontsScore s;
+  s.nodes = c.mesh.V.rows();
+  s.bands = {{3, 6}, {6, 12}, {12, 24}, {24, inf}, {3, -1}};
+  for (auto& b : s.bands) b.min_signed_rel = inf, b.max_signed_rel = -inf;
+  for (long i = 0; i < s.nodes; ++i) {
+    const int k = e.first[i];
+    const double tau = e.time[i] - c.onsets[k];
+    const double err = std::isfinite(computed[i]) ? computed[i] - e.time[i] : inf;
+    const double rel = tau > 0 ? err / tau : (err < -1e-9 ? -inf : 0.0);
+    if (rel < -1e-6) {
+      ++s.early;
+      s.worst_early_rel = std::min(s.worst_early_rel, rel);
+      s.worst_early_ms = std::min(s.worst_early_ms, err);
+    }
+    const double r = (c.mesh.V.row(i) - c.mesh.V.row(c.nodes[k])).norm() / c.h;
+    if (r >= 3) s.max_abs = std::max(s.max_abs, std::abs(err));
+    for (auto& b : s.bands) {
+      if (!(b.hi < 0 ? r >= b.lo : (r >= b.lo && r < b.hi))) continue;
+      ++b.count;
+      b.max_rel = std::max(b.max_rel, std::abs(rel));
+      b.mean_rel += std::abs(rel);
+      b.max_abs = std::max(b.max_abs, std::abs(err));
+      b.min_signed_rel = std::min(b.min_signed_rel, rel);
+      b.max_signed_rel = std::max(b.max_signed_rel, rel);
+    }
+  }
+  for (auto& b : s.bands)
+    if (b.count > 0) b.mean_rel /= double(b.count);
+  return s;
 }
 
 } // namespace ecgtwin

@@ -46,3 +46,51 @@ std::vector<BandError> band_errors(const Points& V, const Eigen::VectorXd& compu
                                    double h, double skip = 3.0);
 
 } // namespace ecgtwin
+
+#include "geometry/mesh.h"
+#include <cstdint>
+
+namespace ecgtwin {
+
+/// A generated multi-stimulus problem with an exact solution: a homogeneous anisotropic
+/// Kuhn-tet block, one random fibre/sheet frame, fibre/normal speed ratio in
+/// [1, max_ratio], point stimuli at random nodes with random onsets;
+/// T(x) = min_i t0_i + sqrt((x − x0_i)ᵀ D⁻¹ (x − x0_i)).
+struct FrontsCase {
+  TetMesh mesh;
+  double h = 1;                   ///< edge length of the cubes, mm
+  Eigen::Vector3d fibre, sheet;   ///< unit, orthonormal
+  double vf = 0.6, vs = 0.4, vn = 0.2; ///< mm/ms
+  std::vector<long> nodes;        ///< stimulated node ids
+  std::vector<double> onsets;     ///< ms
+};
+
+/// The case of `seed`: block `size` (mm) with cubes of edge h, `stimuli` stimuli, onsets
+/// uniform in [0, max_onset] ms, vn = 0.2 mm/ms, vf = ratio·vn, vs between them.
+/// The same seed gives the same case on every platform (own generator, no std::
+/// distributions) at any h: stimulus positions are drawn in mm and snapped to nodes.
+FrontsCase fronts_case(std::uint64_t seed, const Eigen::Vector3d& size, double h, int stimuli,
+                       double max_ratio, double max_onset = 40);
+
+/// The exact solution of a case and, per node, the stimulus that activates it.
+struct FrontsExact {
+  Eigen::VectorXd time;   ///< #V ms
+  std::vector<int> first; ///< #V index of the activating stimulus
+};
+FrontsExact fronts_exact(const FrontsCase& c);
+/// The same for stimulus k alone.
+Eigen::VectorXd fronts_exact_single(const FrontsCase& c, int k);
+
+/// Scores of a computed solution: early nodes ((T − E)/τ < −1e-6 with τ = E − t0 the
+/// travel time from the activating stimulus, or T < E − 1e-9 ms at a stimulus), and
+/// |T − E|/τ by bands of Euclidean distance from the activating stimulus (3–6, 6–12,
+/// 12–24, >24 edge lengths, then everything beyond 3 with hi = −1).
+struct FrontsScore {
+  long nodes = 0, early = 0;
+  double worst_early_rel = 0, worst_early_ms = 0; ///< most negative (T − E)/τ and T − E
+  double max_abs = 0;                              ///< max |T − E| beyond 3 edge lengths, ms
+  std::vector<BandError> bands;
+};
+FrontsScore fronts_score(const FrontsCase& c, const FrontsExact& e, const Eigen::VectorXd& computed);
+
+} // namespace ecgtwin

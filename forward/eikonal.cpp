@@ -173,14 +173,25 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
   std::vector<unsigned char> accept;
   for (long i = 0; i < nv; ++i)
     if (u[i] < kInf) pending.push_back(int(i));
-  // Factored scheme: the source of each node's value and T0 of that source at the node.
-  const bool factored = !o.sources.empty();
+  // Sources given: each node carries the source of its value (and T0 of that source at
+  // the node, for the factored correction) and the front of that source.
+  const bool labelled = !o.sources.empty();
+  const bool factored = labelled && o.factor_correction;
   HugeVector<NodeFactor> nf;
+  HugeVector<int> front;                  // #V front of each node's value (−1: none)
+  std::vector<int> front_of(o.sources.size()); // per source
+  {
+    int top = -1;
+    for (const FactorSource& f : o.sources) top = std::max(top, f.front);
+    for (std::size_t s = 0; s < o.sources.size(); ++s)
+      front_of[s] = o.sources[s].front >= 0 ? o.sources[s].front : top + 1 + int(s);
+  }
   auto factor_at = [&](int s, long i) {
-    return NodeFactor{s < 0 ? 0.0 : source_distance(o.sources[s], V(i, 0), V(i, 1), V(i, 2)), s};
+    return NodeFactor{s < 0 || !factored ? 0.0 : source_distance(o.sources[s], V(i, 0), V(i, 1), V(i, 2)), s};
   };
-  if (factored) {
+  if (labelled) {
     nf.assign(nv, NodeFactor{});
+    front.assign(nv, -1);
     if (!o.initial_source.empty() && long(o.initial_source.size()) != nv)
       throw UsageError("solve_eikonal: " + std::to_string(o.initial_source.size()) + " initial sources for " +
                        std::to_string(nv) + " nodes");
@@ -189,7 +200,7 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
       if (s >= long(o.sources.size()) || s < -1)
         throw UsageError("solve_eikonal: node " + std::to_string(i) + " has factor source " + std::to_string(s) +
                          " of " + std::to_string(o.sources.size()));
-      if (s >= 0 && u[i] < kInf) nf[i] = factor_at(s, i);
+      if (s >= 0 && u[i] < kInf) nf[i] = factor_at(s, i), front[i] = front_of[s];
     }
   }
 
@@ -206,7 +217,7 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
   HugeVector<int> cand_src(nv, -1);
   HugeVector<std::atomic<unsigned char>> lock(nv);
   for (long i = 0; i < nv; ++i) cand[i].store(u[i], std::memory_order_relaxed), lock[i].store(0, std::memory_order_relaxed);
-  if (factored)
+  if (labelled)
     for (long i = 0; i < nv; ++i) cand_src[i] = nf[i].s;
   // Offers (t, s) to node i: kept if it is lexicographically smaller than the node's
   // candidate, so the result does not depend on the order of the offers. True if this
@@ -214,7 +225,7 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
   auto offer = [&](int i, double t, int s) {
     double cur = cand[i].load(std::memory_order_relaxed);
     if (!(t <= cur)) return false;
-    if (!factored) {
+    if (!labelled) {
       while (t < cur && !cand[i].compare_exchange_weak(cur, t, std::memory_order_relaxed)) {
       }
       return t < cur; // cur: the value replaced (on success) or the smaller one found
@@ -228,34 +239,59 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
     return take;
   };
   static const int others[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
-  // The update of vertex l of tet t from its opposite face (values of the last round).
-  auto update = [&](int t, const TetNodes& tn, const double* Tv, int rel, int l, long long& evaluated) {
+  // The update of vertex l of tet t from its face o3 with times Tf (of the last round;
+  // +inf for vertices left out).
+  auto solve_face = [&](int t, const TetNodes& tn, const double* Tf, double ui, int face_rel, int l,
+                        long long& evaluated) {
     const int* tv = tn.v;
     const int i = tv[l];
     const int* o3 = others[l];
-    const double Tf[3] = {Tv[o3[0]], Tv[o3[1]], Tv[o3[2]]};
     const double lower = std::min(std::min(Tf[0], Tf[1]), Tf[2]);
     // The height bound: no plain offer below min T + the height of the node above the
     // face can exist, so against the live candidate. A factored correction can go below
     // it: then against the node's value of the last round, independent of scheduling.
-    const double ui = Tv[l]; // u[i]
     const double bound = factored ? ui : cand[i].load(std::memory_order_relaxed);
     if (!(lower + tn.h[l] < bound)) return;
     ++evaluated;
     const eikonal_detail::LocalGram lg = eikonal_detail::local_gram(K.k[t], l);
-    const int face_rel = ((rel >> o3[0]) & 1) | ((rel >> o3[1]) & 1) << 1 | ((rel >> o3[2]) & 1) << 2;
     LocalMin c = eikonal_detail::tet_update(lg, Tf[0], Tf[1], Tf[2], factored ? kInf : bound, face_rel);
-    if (!(c.t < kInf)) return;
+    if (!factored && !(c.t < kInf)) return; // (the factored ray candidate may still exist)
     int cs = -1;
+    const int f[3] = {tv[o3[0]], tv[o3[1]], tv[o3[2]]};
     if (factored) {
-      const int f[3] = {tv[o3[0]], tv[o3[1]], tv[o3[2]]};
       // The skip bound compares with the node's value of the last round (not the live
       // candidate), so which corrections are made does not depend on scheduling.
       cs = factor_correct(c, ui, K.k[t], lg, &metrics(t, 0), &V(i, 0), f, Tf, fctx);
+    } else if (labelled) {
+      const int heavy = c.w[1] > c.w[0] ? (c.w[2] > c.w[1] ? 2 : 1) : (c.w[2] > c.w[0] ? 2 : 0);
+      cs = nf[f[heavy]].s;
     }
     if (c.t < ui && offer(i, c.t, cs) && marked[i].load(std::memory_order_relaxed) == 0 &&
         marked[i].exchange(1, std::memory_order_relaxed) == 0)
       touched_parts.local().push_back(i);
+  };
+  // The update of vertex l of tet t from its opposite face (values Tv and fronts Fv of
+  // the last round). Vertices of different fronts are never interpolated between: the
+  // face is solved once per front on it, the other fronts' vertices left out.
+  auto update = [&](int t, const TetNodes& tn, const double* Tv, const int* Fv, int rel, int l, long long& ev) {
+    const int* o3 = others[l];
+    const double Tf[3] = {Tv[o3[0]], Tv[o3[1]], Tv[o3[2]]};
+    const int face_rel = ((rel >> o3[0]) & 1) | ((rel >> o3[1]) & 1) << 1 | ((rel >> o3[2]) & 1) << 2;
+    if (labelled) {
+      int fronts[3], nfronts = 0;
+      for (int j = 0; j < 3; ++j)
+        if (Tf[j] < kInf && std::find(fronts, fronts + nfronts, Fv[o3[j]]) == fronts + nfronts)
+          fronts[nfronts++] = Fv[o3[j]];
+      if (nfronts > 1) {
+        for (int g = 0; g < nfronts; ++g) {
+          double Tg[3];
+          for (int j = 0; j < 3; ++j) Tg[j] = Fv[o3[j]] == fronts[g] ? Tf[j] : kInf;
+          solve_face(t, tn, Tg, Tv[l], face_rel, l, ev);
+        }
+        return;
+      }
+    }
+    solve_face(t, tn, Tf, Tv[l], face_rel, l, ev);
   };
   while (!pending.empty()) {
     if (st.rounds >= max_rounds)
@@ -286,8 +322,11 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
             if (changed[tn.v[j]]) count += 1, first = first < 0 ? j : first, rel |= 1 << j;
           if (first != lc) continue;
           const double Tv[4] = {u[tn.v[0]], u[tn.v[1]], u[tn.v[2]], u[tn.v[3]]};
+          int Fv[4] = {-1, -1, -1, -1};
+          if (labelled)
+            for (int j = 0; j < 4; ++j) Fv[j] = front[tn.v[j]];
           for (int l = 0; l < 4; ++l)
-            if (count > 1 || l != lc) update(t, tn, Tv, rel, l, ev);
+            if (count > 1 || l != lc) update(t, tn, Tv, Fv, rel, l, ev);
         }
       }
     });
@@ -307,10 +346,13 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
         accept[k] = now < old && (old == kInf || old - now > o.rel_tolerance * now + o.abs_tolerance);
         if (accept[k]) {
           u[i] = now;
-          if (factored && nf[i].s != cand_src[i]) nf[i] = factor_at(cand_src[i], i);
+          if (labelled && nf[i].s != cand_src[i]) {
+            nf[i] = factor_at(cand_src[i], i);
+            front[i] = cand_src[i] < 0 ? -1 : front_of[cand_src[i]];
+          }
         } else {
           cand[i].store(old, std::memory_order_relaxed);
-          if (factored) cand_src[i] = nf[i].s;
+          if (labelled) cand_src[i] = nf[i].s;
         }
       }
     });

@@ -31,6 +31,9 @@ struct FactorSource {
   Eigen::Vector3d x0{0, 0, 0};          ///< mm
   double t = 0;                         ///< ms
   std::array<double, 6> metric{};       ///< M as in TetMetrics, ms²/mm²
+  /// The front this source belongs to (−1: a front of its own). A local update combines
+  /// only face vertices whose values come from sources of one front (see EikonalOptions).
+  int front = -1;
 };
 
 struct EikonalOptions {
@@ -40,7 +43,16 @@ struct EikonalOptions {
   /// (the linear interpolant of u = T − T0 instead of T; exact for a homogeneous point
   /// source, an O(h²/r) consistent correction elsewhere; the local metric still gives the
   /// distance term; see factor_metric_tolerance). Empty `sources`: the plain scheme.
+  ///
+  /// Fronts: with `sources` given, each node also carries the front of its source, and a
+  /// local update interpolates only between face vertices of one front (the update is
+  /// solved once per front present on the face, the others' vertices left out). T of two
+  /// meeting fronts has a concave kink that a linear interpolant across it undercuts; kept
+  /// apart, every value is a value of one front's scheme, so in a homogeneous medium no
+  /// node is earlier than the exact min over fronts (docs/forward_eikonal.md).
   std::vector<FactorSource> sources;
+  /// false: `sources` only label the fronts; the update is the plain one (no correction).
+  bool factor_correction = true;
   /// #V source index of each node's initial value (−1: none); empty = all −1.
   std::vector<int> initial_source;
   /// A source's factor is used only in tets whose metric is within this relative

@@ -34,21 +34,43 @@ Activation compute_activation(const TetMesh& mesh, const TagTable& tags, const C
         active[mesh.T(t, k)] = 1;
         if (tet_of[mesh.T(t, k)] < 0) tet_of[mesh.T(t, k)] = t;
       }
-  const Eigen::VectorXd init = stimulus_times(stimuli, mesh.V, active, o.stimuli_name);
+  const StimulusInit si = stimulus_init(stimuli, mesh.V, mesh.T, metrics, active, o.stimuli_name);
+  const Eigen::VectorXd& init = si.time;
 
+  // Sources label the fronts in both schemes (a front a site: updates never interpolate
+  // between the values of different sites, docs/forward_eikonal.md); the factored scheme
+  // also corrects with them. A node site: every node a point source with the site's onset
+  // and the metric of its first active tet. A ball site: one point source at its centre
+  // (its nodes start at the exact times from it).
   EikonalOptions eo = o.eikonal;
-  if (o.factored) {
-    eo.sources.clear();
-    eo.initial_source.assign(nv, -1);
-    for (long i = 0; i < nv; ++i) {
-      if (!std::isfinite(init[i])) continue;
+  eo.factor_correction = o.factored;
+  eo.sources.clear();
+  eo.initial_source.assign(nv, -1);
+  std::vector<int> ball_source(stimuli.size(), -1);
+  for (std::size_t s = 0; s < stimuli.size(); ++s)
+    if (stimuli[s].ball) {
       FactorSource f;
-      f.x0 = mesh.V.row(i).transpose();
-      f.t = init[i];
-      for (int k = 0; k < 6; ++k) f.metric[k] = metrics(tet_of[i], k);
-      eo.initial_source[i] = int(eo.sources.size());
+      f.x0 = stimuli[s].centre;
+      f.t = stimuli[s].onset_ms;
+      f.metric = si.ball_metric[s];
+      f.front = int(s);
+      ball_source[s] = int(eo.sources.size());
       eo.sources.push_back(f);
     }
+  for (long i = 0; i < nv; ++i) {
+    if (!std::isfinite(init[i])) continue;
+    const int s = si.site[i];
+    if (ball_source[s] >= 0) {
+      eo.initial_source[i] = ball_source[s];
+      continue;
+    }
+    FactorSource f;
+    f.x0 = mesh.V.row(i).transpose();
+    f.t = init[i];
+    for (int k = 0; k < 6; ++k) f.metric[k] = metrics(tet_of[i], k);
+    f.front = s;
+    eo.initial_source[i] = int(eo.sources.size());
+    eo.sources.push_back(f);
   }
   Activation a;
   a.time = solve_eikonal(mesh.V, mesh.T, metrics, init, eo, &a.stats);

@@ -14,8 +14,10 @@ struct ActivationOptions {
   bool allow_unreached = false; ///< false: an active region no stimulus reaches is an error
   std::string mesh_name = "mesh";       ///< names the mesh in errors
   std::string stimuli_name = "stimuli"; ///< names the stimuli file in errors
-  /// true: the factored scheme (EikonalOptions::sources), every stimulated node a point
-  /// source with its onset and the metric of its first active tet; false: the plain scheme.
+  /// true: the factored scheme (EikonalOptions::sources), every stimulated node of a node
+  /// site a point source with its onset and the metric of its first active tet, a ball
+  /// site one source at its centre; false: the plain update. Both keep the sites' fronts
+  /// apart (EikonalOptions::sources).
   bool factored = true;
   EikonalOptions eikonal; ///< its sources / initial_source are replaced when factored
 };

@@ -120,26 +120,26 @@ TEST(Eikonal, SeveralSourcesAreTheMinimumOfSingleSources) {
   const Eigen::VectorXd ta = compute_activation(m, tags, cv, {site("a", 0, {a})}).time;
   const Eigen::VectorXd tb = compute_activation(m, tags, cv, {site("b", 4, {b})}).time;
   const Eigen::VectorXd tab = compute_activation(m, tags, cv, {site("a", 0, {a}), site("b", 4, {b})}).time;
-  long far = 0, exact = 0;
+  long far = 0, exact = 0, later = 0;
+  double max_later = 0;
   for (long i = 0; i < m.V.rows(); ++i) {
     const double mn = std::min(ta[i], tb[i]);
-    // Never later than either front (to a few acceptance tolerances, 1e-9·T + 1e-9 ms:
-    // where the fronts meet a face mixing both sources takes the plain update, and a drop
-    // below the tolerance is not propagated); within the discretisation error everywhere.
-    EXPECT_LE(tab[i], mn * (1 + 4e-9) + 4e-9) << "node " << i << " excess " << (tab[i] - mn);
-    EXPECT_GT(tab[i], 0.97 * mn - 1e-9) << "node " << i;
+    // Each front keeps to its own vertices (EikonalOptions::sources), so a node's value is
+    // a value of one front's scheme: never earlier than the minimum of the single-source
+    // solutions (to the acceptance tolerance, 1e-9·T + 1e-9 ms, a few times). Mixing the
+    // fronts in one interpolation made it up to 0.3 % earlier here.
+    EXPECT_GE(tab[i], mn * (1 - 4e-9) - 4e-9) << "node " << i << " below by " << (mn - tab[i]);
+    if (tab[i] > mn * (1 + 1e-9) + 1e-9) ++later, max_later = std::max(max_later, (tab[i] - mn) / mn);
     if (std::abs(ta[i] - tb[i]) > 3) { // away from where the fronts meet
       ++far;
       exact += std::abs(tab[i] - mn) <= 1e-8 * mn;
-      EXPECT_LE(mn - tab[i], 0.005 * mn) << "node " << i;
     }
   }
-  // A face whose vertices were reached by different fronts can combine them (the discrete
-  // fronts interact a little beyond where they meet, anisotropy widening the stencil's
-  // domain of dependence): most nodes away from the meeting zone are bit-for-bit the
-  // single-source value, the rest within 0.5%.
+  // Later than the minimum only near where the fronts meet (a face cut by the meeting line
+  // lends only some of its vertices to each front): measured 1.9 % at most.
+  EXPECT_LT(max_later, 0.03);
   ASSERT_GT(far, m.V.rows() / 2);
-  EXPECT_GT(exact, 0.85 * double(far));
+  EXPECT_GT(exact, 0.9 * double(far));
 }
 
 TEST(Eikonal, PassiveTissueAndUnreachedRegions) {
@@ -224,8 +224,10 @@ TEST(Eikonal, BallSiteAndLaterStimulusReachedEarlier) {
   // A site at the far corner with a late onset fires when the first front arrives.
   const long far = 8 + 9 * (8 + 9 * 8);
   const Activation a = compute_activation(m, default_tag_table(), iso, {ball, site("late", 1000, {far})});
+  // Inside the ball the exact times from its centre (isotropic 1 mm/ms: the distance).
   EXPECT_EQ(a.time[0], 0.0);
-  EXPECT_EQ(a.time[1], 0.0);
+  EXPECT_NEAR(a.time[1], 1.0, 1e-12);
+  EXPECT_NEAR(a.time[1 + 9], std::sqrt(2.0), 1e-9); // outside the ball: from the front
   EXPECT_LT(a.time[far], 20);
   EXPECT_GT(a.time[far], std::sqrt(3.0) * 8 - 1.5);
 }

@@ -82,10 +82,11 @@ TEST(EikonalVerification, FactoredPointSourceIsWithinTwoPercentBeyond24Edges) {
   EXPECT_LT(f[3].max_rel, 0.02); // the goal beyond 24 edge lengths
 }
 
-TEST(EikonalVerification, FactoredErrorAtFixedDistanceDecreasesFasterThanPlain) {
+TEST(EikonalVerification, FactoredErrorAtFixedDistanceIsFarBelowPlain) {
   // Mean relative error over nodes 4-5 mm from x0 (10 mm block), n = 16 and 32. Measured
-  // (bench/eikonal/eikonal_order): factored 0.00247 -> 0.00148 (order 0.74; 0.89 to n = 64),
-  // plain 0.0312 -> 0.0239 (order 0.39).
+  // (bench/eikonal/eikonal_order): factored 2.0e-5 -> 1.4e-5 (the ray candidate makes the
+  // update exact for u = 0 wherever the ray from the source crosses a face of one source;
+  // the rest is a few nodes the height bound prunes), plain 0.0312 -> 0.0239.
   const double size = 10;
   const PointSource p = oblique_source(size);
   double err[2][2]; // [level][factored]
@@ -106,10 +107,11 @@ TEST(EikonalVerification, FactoredErrorAtFixedDistanceDecreasesFasterThanPlain) 
       err[level][f] = sum / double(count);
     }
   }
-  const double order_f = std::log2(err[0][1] / err[1][1]), order_p = std::log2(err[0][0] / err[1][0]);
-  EXPECT_GT(order_f, 0.6);
-  EXPECT_GT(order_f, order_p + 0.2);
-  EXPECT_LT(err[1][1], err[1][0] / 10);
+  for (int level = 0; level < 2; ++level) {
+    EXPECT_LT(err[level][1], err[level][0] / 300) << "level " << level;
+    EXPECT_LT(err[level][1], 1e-4) << "level " << level;
+  }
+  EXPECT_LT(err[1][0], err[0][0]); // plain: first order at best
 }
 
 TEST(EikonalVerification, ErrorAtFixedDistanceDecreasesUnderRefinement) {

@@ -239,6 +239,24 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
     return take;
   };
   static const int others[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  // Whether a factored candidate may beat ui: when
+  // its three vertices carry one source s and the tet lies in s's own medium, every
+  // candidate (corrected or not) is >= min_j uⱼ + T0_s(x) (T0_s convex and a metric
+  // distance: Σ wⱼ T0_s(xⱼ) >= T0_s(p) >= T0_s(x) − |x − p|), a bound that the height bound
+  // is not (a corrected value can be below min Tⱼ + height). Elsewhere the height bound
+  // stands, as a heuristic there.
+  // Returns −1 when the bound does not apply, 0 when no candidate can beat ui, 1 otherwise.
+  auto factored_bound = [&](int t, const int* tv, const int* o3, const double* Tf, int i, double ui) {
+    const int s = nf[tv[o3[0]]].s;
+    if (s < 0 || nf[tv[o3[1]]].s != s || nf[tv[o3[2]]].s != s) return -1;
+    double lo = kInf;
+    for (int j = 0; j < 3; ++j) lo = std::min(lo, Tf[j] - nf[tv[o3[j]]].r);
+    const double r = nf[i].s == s ? nf[i].r : source_distance(o.sources[s], V(i, 0), V(i, 1), V(i, 2));
+    // (A candidate that cannot drop ui by more than the acceptance tolerance is discarded.)
+    const double lb = lo + r;
+    if (!eikonal_detail::metric_close(&metrics(t, 0), s, fctx, fctx.ray_scale)) return -1;
+    return lb * (1 + o.rel_tolerance) < ui - o.abs_tolerance ? 1 : 0;
+  };
   // The update of vertex l of tet t from its face o3 with times Tf (of the last round;
   // +inf for vertices left out).
   auto solve_face = [&](int t, const TetNodes& tn, const double* Tf, double ui, int face_rel, int l,
@@ -251,20 +269,31 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
     // face can exist, so against the live candidate. A factored correction can go below
     // it: then against the node's value of the last round, independent of scheduling.
     const double bound = factored ? ui : cand[i].load(std::memory_order_relaxed);
-    if (!(lower + tn.h[l] < bound)) return;
+    // On a face of one source in its own medium the factored bound decides alone (it is
+    // valid there and tighter once u is near 0); elsewhere the height bound.
+    const int own = factored ? factored_bound(t, tv, o3, Tf, i, ui) : -1;
+    if (own == 0 || (own < 0 && !(lower + tn.h[l] < bound))) return;
     ++evaluated;
     const eikonal_detail::LocalGram lg = eikonal_detail::local_gram(K.k[t], l);
-    LocalMin c = eikonal_detail::tet_update(lg, Tf[0], Tf[1], Tf[2], factored ? kInf : bound, face_rel);
-    if (!factored && !(c.t < kInf)) return; // (the factored ray candidate may still exist)
-    int cs = -1;
     const int f[3] = {tv[o3[0]], tv[o3[1]], tv[o3[2]]};
+    LocalMin c;
+    int cs = -1;
+    // One source in its own medium: the ray candidate first; where the ray from the source
+    // crosses this face it is the factored minimum for u = 0 and the plain minimiser is not
+    // solved (any face point is an admissible candidate, so the value stays an upper bound).
+    if (own == 1 && eikonal_detail::ray_candidate(c, lg, &metrics(t, 0), &V(i, 0), f, Tf, nf[f[0]].s, fctx)) {
+      cs = nf[f[0]].s;
+    } else {
+    c = eikonal_detail::tet_update(lg, Tf[0], Tf[1], Tf[2], factored ? kInf : bound, face_rel);
+    if (!factored && !(c.t < kInf)) return; // (the factored ray candidate may still exist)
     if (factored) {
       // The skip bound compares with the node's value of the last round (not the live
       // candidate), so which corrections are made does not depend on scheduling.
-      cs = factor_correct(c, ui, K.k[t], lg, &metrics(t, 0), &V(i, 0), f, Tf, fctx);
+      cs = factor_correct(c, ui, K.k[t], lg, &metrics(t, 0), &V(i, 0), f, Tf, fctx, nf[i]);
     } else if (labelled) {
       const int heavy = c.w[1] > c.w[0] ? (c.w[2] > c.w[1] ? 2 : 1) : (c.w[2] > c.w[0] ? 2 : 0);
       cs = nf[f[heavy]].s;
+    }
     }
     if (c.t < ui && offer(i, c.t, cs) && marked[i].load(std::memory_order_relaxed) == 0 &&
         marked[i].exchange(1, std::memory_order_relaxed) == 0)

@@ -223,11 +223,17 @@ inline bool ray_candidate(LocalMin& c, const LocalGram& lg, const double* mt, co
 /// correction applies).
 inline int factor_correct(LocalMin& c, double best, const TetGram& K, const LocalGram& lg,
                           const double* mt, const double* x, const int* f, const double* Tf,
-                          const FactorContext& fc) {
+                          const FactorContext& fc, const NodeFactor& x_factor) {
   const int used = plain_correct(c, best, K, lg, mt, x, f, Tf, fc);
   const int s = fc.nf[f[0]].s;
   if (s < 0 || fc.nf[f[1]].s != s || fc.nf[f[2]].s != s || !(Tf[0] < kInf && Tf[1] < kInf && Tf[2] < kInf))
     return used;
+  // F(q) >= min_j uⱼ + T0_s(x) (in s's medium): skipped when that cannot beat the
+  // candidate or the node's value (`best`), on the node's own distance if it carries s.
+  double lo = kInf;
+  for (int j = 0; j < 3; ++j) lo = std::min(lo, Tf[j] - fc.nf[f[j]].r);
+  const double rx = x_factor.s == s ? x_factor.r : source_distance(fc.sources[s], x[0], x[1], x[2]);
+  if (!(lo + rx < std::min(c.t, best))) return used;
   if (!metric_close(mt, s, fc, fc.ray_scale)) return used;
   return ray_candidate(c, lg, mt, x, f, Tf, s, fc) ? s : used;
 }

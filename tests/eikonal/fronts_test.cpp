@@ -1,0 +1,115 @@
+// Generated multi-stimulus cases with an exact solution (forward/eikonal_verification.h,
+// fronts_case): homogeneous anisotropic Kuhn blocks, random fibre/sheet frames,
+// fibre/normal ratios up to 5, 1-8 point stimuli with random onsets 0-40 ms, h = 1, 0.5
+// and 0.25 mm. Exact T = min_i t0_i + sqrt((x - x0_i)ᵀ D⁻¹ (x - x0_i)).
+#include "forward/eikonal_activation.h"
+#include "forward/eikonal_verification.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace ecgtwin {
+namespace {
+
+Eigen::VectorXd activate(const FrontsCase& c, const std::vector<int>& which, bool factored) {
+  CvTable cv;
+  cv.tissues["myocardium"] = {c.vf, c.vs, c.vn};
+  std::vector<StimulusSite> sites;
+  for (int k : which) {
+    StimulusSite s;
+    s.name = "s" + std::to_string(k);
+    s.onset_ms = c.onsets[k];
+    s.nodes = {c.nodes[k]};
+    sites.push_back(s);
+  }
+  ActivationOptions o;
+  o.factored = factored;
+  return compute_activation(c.mesh, default_tag_table(), cv, sites, o).time;
+}
+
+struct Level {
+  Eigen::Vector3d size;
+  double h;
+  int first_seed, seeds;
+};
+
+// Block sizes scaled with h so that every level stays about 27k nodes or less.
+const Level kLevels[] = {{{20, 15, 10}, 1.0, 1, 8}, {{20, 15, 10}, 0.5, 11, 3}, {{10, 7.5, 5}, 0.25, 21, 2}};
+
+TEST(EikonalFronts, NoNodeEarlierThanExactForAnyNumberOfStimuli) {
+  // Before the fronts were kept apart, a face with vertices of two fronts interpolated
+  // across the kink of min(T_a, T_b) and undercut it: on 40 x 30 x 20 mm at h = 1 the
+  // factored scheme had 360-3,540 early nodes (worst -20 %, -4.1 ms), the plain 7-406.
+  for (const Level& L : kLevels)
+    for (int seed = L.first_seed; seed < L.first_seed + L.seeds; ++seed) {
+      const int ns = 1 + seed % 8;
+      const FrontsCase c = fronts_case(std::uint64_t(seed), L.size, L.h, ns, 5);
+      const FrontsExact e = fronts_exact(c);
+      std::vector<int> all(ns);
+      for (int k = 0; k < ns; ++k) all[k] = k;
+      for (const bool factored : {true, false}) {
+        const FrontsScore s = fronts_score(c, e, activate(c, all, factored));
+        EXPECT_EQ(s.early, 0) << "h " << L.h << " seed " << seed << (factored ? " factored" : " plain")
+                              << " worst " << s.worst_early_rel << " (" << s.worst_early_ms << " ms)";
+      }
+    }
+}
+
+TEST(EikonalFronts, FactoredBandsOneStimulusAndSeveral) {
+  // One stimulus: <= 0.02 in every band beyond 3 edge lengths (measured <= 0.0064 at
+  // ratios up to 5). Several: the band maxima come from where fronts meet (a face cut by
+  // the meeting line gives each front only its own vertices), measured up to 0.09 at h = 1.
+  for (const Level& L : kLevels)
+    for (int seed = L.first_seed; seed < L.first_seed + L.seeds; ++seed) {
+      const int ns = 1 + seed % 8;
+      const FrontsCase c = fronts_case(std::uint64_t(seed), L.size, L.h, ns, 5);
+      const FrontsExact e = fronts_exact(c);
+      std::vector<int> all(ns);
+      for (int k = 0; k < ns; ++k) all[k] = k;
+      const FrontsScore s = fronts_score(c, e, activate(c, all, true));
+      for (std::size_t b = 0; b + 1 < s.bands.size(); ++b) {
+        if (s.bands[b].count == 0) continue;
+        EXPECT_LT(s.bands[b].max_rel, ns == 1 ? 0.02 : 0.15) << "h " << L.h << " seed " << seed << " band " << s.bands[b].lo;
+      }
+      // One stimulus alone: the same with a single node stimulus at every seed.
+      const FrontsScore one = fronts_score(c, {fronts_exact_single(c, 0), std::vector<int>(c.mesh.V.rows(), 0)},
+                                           activate(c, {0}, true));
+      for (std::size_t b = 0; b + 1 < one.bands.size(); ++b)
+        EXPECT_LT(one.bands[b].max_rel, 0.02) << "h " << L.h << " seed " << seed << " single, band " << one.bands[b].lo;
+    }
+}
+
+TEST(EikonalFronts, SeveralStimuliNeverEarlierThanTheMinimumOfSingleRuns) {
+  // What holds: T >= min_i T_i (each single-stimulus run T_i), to the acceptance tolerance;
+  // equality away from where fronts meet; near the meeting lines later by a part of an
+  // edge's travel time.
+  for (const Level& L : kLevels) {
+    const int seed = L.first_seed + 1; // 2-4 stimuli
+    const int ns = 1 + seed % 8;
+    const FrontsCase c = fronts_case(std::uint64_t(seed), L.size, L.h, ns, 5);
+    for (const bool factored : {true, false}) {
+      std::vector<int> all(ns);
+      for (int k = 0; k < ns; ++k) all[k] = k;
+      const Eigen::VectorXd t = activate(c, all, factored);
+      Eigen::VectorXd mn = Eigen::VectorXd::Constant(t.size(), std::numeric_limits<double>::infinity());
+      for (int k = 0; k < ns; ++k) mn = mn.cwiseMin(activate(c, {k}, factored));
+      long equal = 0;
+      double worst_below = 0, worst_above = 0;
+      for (long i = 0; i < t.size(); ++i) {
+        const double tol = 4e-9 * mn[i] + 4e-9;
+        worst_below = std::max(worst_below, mn[i] - t[i] - tol);
+        worst_above = std::max(worst_above, t[i] - mn[i]);
+        equal += std::abs(t[i] - mn[i]) <= tol;
+      }
+      const char* sch = factored ? " factored" : " plain";
+      EXPECT_LE(worst_below, 0) << "h " << L.h << sch;
+      EXPECT_GT(equal, 0.5 * double(t.size())) << "h " << L.h << sch;
+      EXPECT_LT(worst_above, 4 * L.h / c.vn) << "h " << L.h << sch; // < 4 edges at the slowest speed
+    }
+  }
+}
+
+} // namespace
+} // namespace ecgtwin

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <sstream>
 
@@ -22,14 +23,27 @@ double number(const std::string& path, const nlohmann::json& v, const std::strin
   return x;
 }
 
+/// Unknown keys are refused (a misspelt "radius" or "onset" must not be ignored).
+void only_keys(const std::string& path, const nlohmann::json& obj, std::initializer_list<const char*> known,
+               const std::string& where) {
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    bool ok = false;
+    for (const char* k : known) ok = ok || it.key() == k;
+    if (!ok) throw FormatError(path, (where.empty() ? "" : where + ".") + it.key() + ": unknown key");
+  }
+}
+
 } // namespace
 
 std::vector<StimulusSite> read_stimuli(const std::string& path) {
   nlohmann::json j = read_json(path);
   if (!j.is_object() || !j.contains("sites") || !j["sites"].is_array() || j["sites"].empty())
     throw FormatError(path, "sites: missing, empty or not an array");
+  only_keys(path, j, {"units", "sites", "nodes_refer_to"}, "");
   if (j.contains("units")) {
     const auto& u = j["units"];
+    if (!u.is_object()) throw FormatError(path, "units: expected an object");
+    only_keys(path, u, {"onset_ms", "centre", "radius"}, "units");
     const std::pair<const char*, const char*> expected[] = {{"onset_ms", "ms"}, {"centre", "mm"}, {"radius", "mm"}};
     for (const auto& [k, want] : expected)
       if (u.is_object() && u.contains(k) && u[k] != want)
@@ -40,6 +54,7 @@ std::vector<StimulusSite> read_stimuli(const std::string& path) {
     const auto& js = j["sites"][s];
     const std::string where = "sites[" + std::to_string(s) + "]";
     if (!js.is_object()) throw FormatError(path, where + ": expected an object");
+    only_keys(path, js, {"name", "onset_ms", "nodes", "centre", "radius"}, where);
     StimulusSite site;
     site.name = js.value("name", "site" + std::to_string(s));
     if (!js.contains("onset_ms")) throw FormatError(path, where + ".onset_ms: missing");

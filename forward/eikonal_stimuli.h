@@ -23,8 +23,9 @@ struct StimulusSite {
   double radius = 0;            ///< mm
 };
 
-/// Reads stimuli.json; throws FormatError "file: sites[2].nodes[5]: ..." on a missing
-/// field, a negative node id, a negative radius, a non-finite number, wrong units, no
+/// Reads stimuli.json; throws FormatError "file: sites[2].nodes[5]: ..." on an unknown key
+/// (top level: units, sites, nodes_refer_to; units: onset_ms, centre, radius; a site: name,
+/// onset_ms, nodes, centre, radius), a missing field, a negative node id, a negative radius, a non-finite number, wrong units, no
 /// sites, or malformed JSON; IoError when the file cannot be read. Ranges are checked
 /// against the mesh by stimulus_times.
 std::vector<StimulusSite> read_stimuli(const std::string& path);

@@ -103,6 +103,8 @@ if p.returncode == 0:
         FAILS.append(f"json: {j}")
 
 # Bad input.
+write_json("typo.json", {"sites": [{"name": "corner", "onset_ms": 0.0, "nodes": [0], "raduis": 2}]})
+run("unknown_key", ["eikonal", "block.vtu", "--stimuli", "typo.json", "-o", "x.vtu"], 3, "typo.json: sites[0].raduis: unknown key")
 run("node_out_of_range", ["eikonal", "block.vtu", "--stimuli", "far.json", "-o", "x.vtu"], 3, "node 99999 out of range")
 run("zero_velocity", ["eikonal", "block.vtu", "--stimuli", "stim.json", "--cv", "zero.json", "-o", "x.vtu"], 3,
     "tissues.myocardium.sheet")

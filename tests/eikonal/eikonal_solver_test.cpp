@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <random>
 
 namespace ecgtwin {
@@ -210,6 +211,29 @@ TEST(Eikonal, BadInputIsRefusedWithTheEntityNamed) {
   CvTable none;
   none.tissues["lungs"] = {0.5, 0.5, 0.5};
   EXPECT_THROW(compute_activation(m, default_tag_table(), none, {site("a", 0, {0})}), AlgorithmError);
+}
+
+TEST(Eikonal, StimuliJsonRefusesUnknownKeysWithTheirPath) {
+  const std::string dir = ::testing::TempDir();
+  auto refused = [&](const std::string& text) -> std::string {
+    const std::string path = dir + "/stim_keys.json";
+    std::ofstream(path) << text;
+    try {
+      read_stimuli(path);
+    } catch (const FormatError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  EXPECT_NE(refused(R"({"sites": [{"onset_ms": 0, "nodes": [1], "onset": 3}]})").find("stim_keys.json: sites[0].onset: unknown key"),
+            std::string::npos);
+  EXPECT_NE(refused(R"({"sites": [{"onset_ms": 0, "nodes": [1]}], "unit": {}})").find("unit: unknown key"), std::string::npos);
+  EXPECT_NE(refused(R"({"units": {"onset": "ms"}, "sites": [{"onset_ms": 0, "nodes": [1]}]})").find("units.onset: unknown key"),
+            std::string::npos);
+  // What the anatomy generator writes is accepted.
+  EXPECT_EQ(refused(R"({"units": {"onset_ms": "ms", "centre": "mm", "radius": "mm"}, "nodes_refer_to": "model.vtu",
+                        "sites": [{"name": "a", "onset_ms": 0, "centre": [0, 0, 0], "radius": 1, "nodes": [1]}]})"),
+            "accepted");
 }
 
 TEST(Eikonal, BallSiteAndLaterStimulusReachedEarlier) {

@@ -7,7 +7,7 @@
 
 namespace ecgtwin::analysis {
 
-/// The 12 standard leads in the order of the ECG CSV format (DESIGN.md):
+/// The 12 standard leads in the order of the ECG CSV format (docs/analysis.md):
 /// I, II, III, aVR, aVL, aVF, V1 … V6.
 const std::vector<std::string>& standard_leads();
 

@@ -1,5 +1,5 @@
 #pragma once
-/// The ECG CSV format (DESIGN.md): a header `time_ms,I,II,III,aVR,aVL,aVF,V1,…,V6` (other
+/// The ECG CSV format (docs/analysis.md): a header `time_ms,I,II,III,aVR,aVL,aVF,V1,…,V6` (other
 /// lead names are allowed; the first column must be time_ms), then one row per sample,
 /// values in mV, times in ms, uniformly spaced.
 #include "analysis/ecg.h"

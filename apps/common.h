@@ -1,6 +1,6 @@
 #pragma once
 /// Flags shared by every verb, added by one helper each so that they mean the same
-/// everywhere (STYLE.md rule 9), and the stderr logger the verbs use.
+/// everywhere (docs/architecture.md, conventions), and the stderr logger the verbs use.
 #include <CLI/CLI.hpp>
 #include <memory>
 #include <string>

@@ -1,5 +1,6 @@
 // ecgtwin: one entry point, one verb per file in apps/verbs/. Maps library errors to
-// the exit codes of STYLE.md: 0 ok, 1 algorithm could not do it, 2 usage, 3 I/O/format.
+// the exit codes of docs/architecture.md: 0 ok, 1 algorithm could not do it, 2 usage, 3 I/O/format.
+#include "ecgtwin_version.h"
 #include "geometry/errors.h"
 #include "verbs_generated.h"
 
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
   pin_blas_to_one_thread();
   CLI::App app{"ecgtwin: heart-torso anatomy cohorts and their 12-lead ECGs"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "ecgtwin 0.1.0");
+  app.set_version_flag("--version", "ecgtwin " ECGTWIN_VERSION);
   ecgtwin::cli::add_all_verbs(app);
   try {
     app.parse(argc, argv);

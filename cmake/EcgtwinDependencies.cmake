@@ -10,14 +10,5 @@ find_package(embree 3 REQUIRED)
 find_package(CGAL 5.5 REQUIRED)
 find_package(Threads REQUIRED)
 
-# SuiteSparse 5.12 (Debian 12) ships no CMake package: find CHOLMOD by hand.
-find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
-find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
-if(NOT TARGET SuiteSparse::CHOLMOD)
-  add_library(SuiteSparse::CHOLMOD UNKNOWN IMPORTED)
-  set_target_properties(SuiteSparse::CHOLMOD PROPERTIES
-    IMPORTED_LOCATION "${CHOLMOD_LIBRARY}"
-    INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}"
-    INTERFACE_LINK_LIBRARIES "${SUITESPARSE_CONFIG_LIBRARY}")
-endif()
+# CHOLMOD: SuiteSparse::CHOLMOD, also used by the installed package config.
+include("${CMAKE_CURRENT_LIST_DIR}/EcgtwinFindCholmod.cmake")

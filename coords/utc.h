@@ -1,5 +1,5 @@
 #pragma once
-/// Universal torso coordinates (UTC, DESIGN.md "Coordinates") on a skin surface:
+/// Universal torso coordinates (UTC, docs/coords.md) on a skin surface:
 ///   z   ∈ [0,1]: height along the superior–inferior (SI) axis, 0 at the lowest and 1 at
 ///       the highest closed cross-section (open ends such as the neck, the arms and the
 ///       abdomen are excluded); linear in height, so it increases monotonically upwards.

@@ -1,5 +1,5 @@
 #pragma once
-/// Lead fields by reciprocity (DESIGN.md, Forward model). For electrode e, Z_e solves
+/// Lead fields by reciprocity (docs/forward_leadfield.md). For electrode e, Z_e solves
 /// -∇·(σ∇Z_e) = δ_e - δ_ref with insulated boundary, i.e. 1 µA in at e and out at the
 /// reference node, where Z = 0 (grounding removes the pure-Neumann null space
 /// explicitly). Then for any impressed current J_i: φ_e - φ_ref = ∫ ∇Z_e · J_i, and for

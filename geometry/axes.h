@@ -1,5 +1,5 @@
 #pragma once
-/// Cardiac eigenaxes and torso axes (DESIGN.md, "Geometry"), and their JSON file axes.json
+/// Cardiac eigenaxes and torso axes, and their JSON file axes.json
 /// (schema in docs/axes_transform.md). Units: mm for positions, mm² for eigenvalues.
 #include "geometry/mesh.h"
 #include "geometry/tag_table.h"

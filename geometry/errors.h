@@ -1,6 +1,6 @@
 #pragma once
 /// Typed errors thrown by library code. Library code never prints and never exits; the
-/// CLI maps each type to an exit code (STYLE.md): AlgorithmError 1, UsageError 2,
+/// CLI maps each type to an exit code (docs/architecture.md): AlgorithmError 1, UsageError 2,
 /// IoError/FormatError 3.
 #include <stdexcept>
 #include <string>

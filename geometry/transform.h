@@ -1,5 +1,5 @@
 #pragma once
-/// Rigid perturbations of the heart (DESIGN.md, "Geometry"): translations along torso axes,
+/// Rigid perturbations of the heart (docs/axes_transform.md): translations along torso axes,
 /// rotations about cardiac eigenaxes through the LV centre, scaling about the heart's
 /// centre of mass, composed in a given order, as one 4×4 matrix; their JSON file
 /// transform.json (schema in docs/axes_transform.md). Units: mm, degrees.

@@ -2,7 +2,7 @@
 /// The quality pass over a halo mesh: CGAL 5.5 tetrahedral_isotropic_remeshing with frozen
 /// boundaries, restricted to the halo. The cells around the halo (the outer part's and the
 /// heart's cells near it: "shells") are loaded too, with subdomain index 0, so that no
-/// halo cell touches the triangulation's hull, which need not be convex (DESIGN.md traps).
+/// halo cell touches the triangulation's hull, which need not be convex (CGAL's remesher needs a convex hull).
 #include "remesh/fill.h"
 #include "remesh/carve.h"
 

@@ -19,7 +19,7 @@ void verb_convert(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "convert", "Convert a volume mesh to another volume format, or a surface to another surface "
                  "format (surface mode when IN or OUT is .vtp .stl .obj .ply .off)");
-  // Positional IN OUT (the one two-file form of STYLE.md). Not add_input: a missing IN must
+  // Positional IN OUT (the one verb whose input and output are positional). Not add_input: a missing IN must
   // be exit 3, reported by the reader, not a parse error (exit 2).
   sub->add_option("IN", a->in, "Input mesh or surface")->required();
   sub->add_option("OUT", a->out, "Output mesh or surface; the extension picks the format")->required();

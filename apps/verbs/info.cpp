@@ -40,7 +40,7 @@ void verb_info(CLI::App& app) {
       "info", "Counts, bounding box, tags (cells, volume, tissue), quality and every defect of a "
               "mesh or surface; exit 1 if a defect is found");
   // Not add_input: its existence check fails at parse time (exit 2); a missing file must be
-  // exit 3 (STYLE.md), which the reader reports with the file name.
+  // exit 3 (an input error), which the reader reports with the file name.
   sub->add_option("MESH", *path, "Volume mesh (.vtu .vtk .msh .mesh .elem ...) or surface (.vtp .stl .obj .ply .off)")
       ->required();
   sub->add_option("--units", *units, "Unit of the file's coordinates (mm, um, cm, m); default: the format's own");

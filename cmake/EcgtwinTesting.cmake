@@ -1,7 +1,42 @@
 # Helpers for tests/: GoogleTest executables (each TEST is its own ctest test, so the
 # count ctest prints is the real count) and CLI tests run through cmake/run_cli_test.cmake.
+#
+# Labels (ctest -L NAME), set here so that every test has one kind:
+#   unit          GoogleTest executables
+#   cli           the binary's exit codes, errors and outputs (CLI and Python CLI tests)
+#   verification  against analytic solutions and peers (scipy, meshio, VTK, ...)
+#   pipeline      the study through Make, Snakemake and SLURM (tests/pipeline, tests/slurm)
+#   fuzz          the bounded libFuzzer run (set by tests/io_formats)
+#   install       cmake --install, the package config, man pages, completion
+#   quick         every test of a few seconds: `ctest -L quick -j2` under 2 minutes
+# A folder may override them with set_tests_properties(... LABELS ...); the defaults go by
+# kind and by name (a GoogleTest executable with a *verification* source is also
+# `verification`).
 include(GoogleTest)
 find_package(GTest REQUIRED)
+
+# Python tests that compare with a peer or an analytic answer rather than only the CLI.
+set(ECGTWIN_VERIFICATION_REGEX "(_vs_|meshio|external|solvers|verification|robustness|deterministic|real_heart|morph)")
+# Tests too slow for the quick label (measured: tens of seconds to minutes each).
+set(ECGTWIN_SLOW_TESTS "")
+
+# ecgtwin_test_labels(OUT name kind): the default labels of test `name` of kind
+# gtest|cli|python.
+function(ecgtwin_test_labels out name kind)
+  if(kind STREQUAL "gtest")
+    set(labels unit)
+  elseif(name MATCHES "^pipeline_" OR CMAKE_CURRENT_SOURCE_DIR MATCHES "/tests/(pipeline|slurm)$")
+    set(labels pipeline)
+  elseif(kind STREQUAL "python" AND name MATCHES "${ECGTWIN_VERIFICATION_REGEX}")
+    set(labels verification)
+  else()
+    set(labels cli)
+  endif()
+  if(NOT labels STREQUAL "pipeline" AND NOT name IN_LIST ECGTWIN_SLOW_TESTS)
+    list(APPEND labels quick)
+  endif()
+  set(${out} "${labels}" PARENT_SCOPE)
+endfunction()
 
 # ecgtwin_add_gtest(NAME SOURCES a.cpp b.cpp LIBS ecgtwin::geometry ...)
 function(ecgtwin_add_gtest name)
@@ -10,8 +45,12 @@ function(ecgtwin_add_gtest name)
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${ARG_LIBS})
   target_compile_definitions(${name} PRIVATE
     ECGTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ECGTWIN_SHARED_DEFAULT="${ECGTWIN_SHARED}")
+  ecgtwin_test_labels(labels ${name} gtest)
+  if(ARG_SOURCES MATCHES "verification")
+    list(APPEND labels verification)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "ECGTWIN_SHARED=${ECGTWIN_SHARED}")
+    PROPERTIES ENVIRONMENT "ECGTWIN_SHARED=${ECGTWIN_SHARED}" LABELS "${labels}")
 endfunction()
 
 # ecgtwin_add_cli_test(NAME n ARGS verb a b ... [EXIT code] [STDERR_REGEX re]
@@ -34,7 +73,9 @@ function(ecgtwin_add_cli_test)
     "-DSTDERR_REGEX=${ARG_STDERR_REGEX}" "-DEMPTY_STDERR=${ARG_EMPTY_STDERR}"
     "-DABSENT=${absent_escaped}" "-DWORKDIR=${ARG_WORKDIR}"
     -P "${PROJECT_SOURCE_DIR}/cmake/run_cli_test.cmake")
-  set_tests_properties(${ARG_NAME} PROPERTIES ENVIRONMENT "ECGTWIN_SHARED=${ECGTWIN_SHARED}")
+  ecgtwin_test_labels(labels ${ARG_NAME} cli)
+  set_tests_properties(${ARG_NAME} PROPERTIES ENVIRONMENT "ECGTWIN_SHARED=${ECGTWIN_SHARED}"
+                       LABELS "${labels}")
 endfunction()
 
 # ecgtwin_add_python_test(NAME n SCRIPT file.py [ARGS ...]): Debian's /usr/bin/python3
@@ -46,6 +87,7 @@ function(ecgtwin_add_python_test)
   file(MAKE_DIRECTORY "${wd}")
   add_test(NAME ${ARG_NAME} COMMAND /usr/bin/python3 "${ARG_SCRIPT}" ${ARG_ARGS}
            WORKING_DIRECTORY "${wd}")
-  set_tests_properties(${ARG_NAME} PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT
+  ecgtwin_test_labels(labels ${ARG_NAME} python)
+  set_tests_properties(${ARG_NAME} PROPERTIES SKIP_RETURN_CODE 77 LABELS "${labels}" ENVIRONMENT
     "ECGTWIN=$<TARGET_FILE:ecgtwin>;ECGTWIN_SOURCE_DIR=${PROJECT_SOURCE_DIR};ECGTWIN_SHARED=${ECGTWIN_SHARED}")
 endfunction()

@@ -1,7 +1,7 @@
 # `cpack` (in the build folder) writes two Debian packages:
 #   ecgtwin_<version>_<arch>.deb      the tool, man pages, completion, docs, tiny model
 #   ecgtwin-dev_<version>_<arch>.deb  static libraries, headers, CMake package config
-# Runtime Depends come from dpkg-shlibdeps on the binary (dpkg-dev); the -dev package
+# Runtime Depends come from dpkg-shlibdeps on the binary (dpkg-dev) plus Gmsh; the -dev package
 # depends on the -dev packages its headers and exported targets need.
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME ecgtwin)
@@ -19,6 +19,15 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "${PROJECT_HOMEPAGE_URL}")
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME ecgtwin)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
+# libgmsh is opened at run time (remesh/gmsh_on_demand.cpp), so dpkg-shlibdeps cannot see
+# it: its package is named here, found by the library file it owns.
+get_filename_component(gmsh_file "${GMSH_LIBRARY}" REALPATH)
+execute_process(COMMAND dpkg -S "${gmsh_file}" OUTPUT_VARIABLE gmsh_owner ERROR_QUIET)
+if(gmsh_owner MATCHES "^([a-z0-9.+-]+)(:[a-z0-9]+)?: ")
+  set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "${CMAKE_MATCH_1}")
+else()
+  message(WARNING "no Debian package owns ${gmsh_file}: the .deb will not depend on Gmsh")
+endif()
 # Not found by shlibdeps: the man and completion files need nothing; the pipelines need
 # make or snakemake and Debian's python3 with numpy/scipy/matplotlib (suggested only).
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SUGGESTS

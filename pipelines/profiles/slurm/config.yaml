@@ -1,7 +1,8 @@
 # Snakemake (7.x) profile for SLURM clusters: every rule is one sbatch job.
 #   snakemake -s pipelines/Snakefile --profile pipelines/profiles/slurm --config model=... out=...
-# Adapt partition/account with --default-resources or by editing `cluster` below
-# (e.g. add --partition=... --account=...). Logs go to slurm-logs/<rule>-<jobid>.log.
+# Adapt partition/account by editing `cluster` below (e.g. add --partition=... --account=...).
+# Logs go to slurm-logs/<rule>-<jobid>.log. Tested on a one-node SLURM cluster
+# (tests/slurm/slurm_tiny.py: the outputs equal a local run byte for byte).
 cluster: "mkdir -p slurm-logs && sbatch --parsable --job-name=ecgtwin.{rule} --cpus-per-task={threads} --mem={resources.mem_mb} --time={resources.runtime} --output=slurm-logs/{rule}-%j.log"
 cluster-cancel: scancel
 jobs: 100
@@ -10,16 +11,19 @@ restart-times: 1
 rerun-incomplete: true
 printshellcmds: true
 keep-going: true
+# Memory (MB) and time (minutes) from measured peaks, with about 50 % margin, for models
+# up to the paper preset (10.7M tets, 1.7M nodes); docs/howto-slurm.md gives the figures.
+# Every other rule (ECG, metrics, electrodes, Eikonal, report) stays below 1 GB.
 default-resources:
   - mem_mb=2000
   - runtime=30
-# Lead fields factorise the whole model (CHOLMOD): about 8 GB at 1M nodes (DESIGN.md);
-# remeshing is bounded by its own time limits (remesh --gmsh-seconds/--cgal-seconds).
 set-resources:
-  - leadfield_reference:mem_mb=16000
-  - leadfield_grid:mem_mb=16000
-  - leadfield_tissue:mem_mb=16000
-  - leadfield_set:mem_mb=16000
-  - leadfield_variant:mem_mb=16000
-  - leadfield_reference:runtime=60
-  - remesh:runtime=30
+  - leadfield_reference:mem_mb=6000
+  - leadfield_grid:mem_mb=6000
+  - leadfield_tissue:mem_mb=6000
+  - leadfield_set:mem_mb=6000
+  - leadfield_variant:mem_mb=6000
+  - bspm:mem_mb=6000
+  - halo:mem_mb=5000
+  - halo:runtime=60
+  - remesh:mem_mb=2500

@@ -30,6 +30,8 @@ else()
 endif()
 # Not found by shlibdeps: the man and completion files need nothing; the pipelines need
 # make or snakemake and Debian's python3 with numpy/scipy/matplotlib (suggested only).
+# CHOLMOD is several times faster with OpenBLAS than with the reference BLAS.
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS "libopenblas0-pthread")
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SUGGESTS
     "make, snakemake, python3-numpy, python3-scipy, python3-matplotlib, python3-meshio")
 set(CPACK_DEBIAN_RUNTIME_DESCRIPTION

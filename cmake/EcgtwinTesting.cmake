@@ -16,7 +16,7 @@ include(GoogleTest)
 find_package(GTest REQUIRED)
 
 # Python tests that compare with a peer or an analytic answer rather than only the CLI.
-set(ECGTWIN_VERIFICATION_REGEX "(_vs_|meshio|external|solvers|verification|robustness|deterministic|real_heart|morph)")
+set(ECGTWIN_VERIFICATION_REGEX "(howto|_vs_|meshio|external|solvers|verification|robustness|deterministic|real_heart|morph)")
 # Tests too slow for the quick label (measured: tens of seconds to minutes each).
 set(ECGTWIN_SLOW_TESTS "")
 

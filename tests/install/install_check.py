@@ -53,7 +53,7 @@ COMP_WORDS=(ecgtwin remesh --min-d); COMP_CWORD=2; _ecgtwin; echo "options: ${{C
 COMP_WORDS=(ecgtwin -q); COMP_CWORD=1; _ecgtwin; echo "top: ${{COMPREPLY[*]}}"
 '''
 env = dict(os.environ, PATH=os.path.join(prefix, "bin") + os.pathsep + os.environ["PATH"])
-lines = run(["bash", "-c", script], env=env).splitlines()
+lines = [line.strip() for line in run(["bash", "-c", script], env=env).splitlines()]
 assert lines[0] == "verbs: remesh", lines
 assert sorted(lines[1].split()[1:]) == ["--min-dihedral", "--min-dihedral-goal"], lines
 assert lines[2] == "top:", lines

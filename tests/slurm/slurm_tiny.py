@@ -33,14 +33,24 @@ snakefile = os.path.join(src, "pipelines", "Snakefile")
 profile = os.path.join(src, "pipelines", "profiles", "slurm")
 
 
-def snake(workdir, extra, env=None):
-    os.makedirs(workdir, exist_ok=True)
+# Both runs happen in the same folder (the report names it) and with matplotlib set to
+# write reproducible SVG files (no date, a fixed id salt instead of a random one).
+os.makedirs("mplconfig", exist_ok=True)
+with open("mplconfig/matplotlibrc", "w") as f:
+    f.write("svg.hashsalt: ecgtwin\n")
+figures_env = dict(os.environ, MPLCONFIGDIR=os.path.abspath("mplconfig"), SOURCE_DATE_EPOCH="0")
+
+
+def snake(name, extra, env):
+    """Runs the study in ./run, then renames it to ./name; returns the wall seconds."""
+    os.makedirs("run")
     start = time.time()
     p = subprocess.run(["snakemake", "-s", snakefile, "--config"] + config + extra,
-                       cwd=workdir, capture_output=True, text=True, env=env)
+                       cwd="run", capture_output=True, text=True, env=env)
     if p.returncode != 0:
-        sys.exit(f"snakemake {' '.join(extra)} in {workdir}: exit {p.returncode}\n"
+        sys.exit(f"snakemake {' '.join(extra)}: exit {p.returncode}\n"
                  f"{p.stdout[-3000:]}\n{p.stderr[-3000:]}")
+    os.rename("run", name)
     return time.time() - start
 
 
@@ -51,13 +61,13 @@ def files_under(root):
     return sorted(found)
 
 
-for d in ("local", "slurm", "cluster"):
+for d in ("run", "local", "slurm", "cluster"):
     shutil.rmtree(d, ignore_errors=True)
-t_local = snake("local", ["--cores", "2", "-q"])
+t_local = snake("local", ["--cores", "2", "-q"], figures_env)
 
 try:
     with OneNodeCluster("cluster", cpus=2) as cluster:
-        t_slurm = snake("slurm", ["--profile", profile, "-q"], env=cluster.env)
+        t_slurm = snake("slurm", ["--profile", profile, "-q"], dict(figures_env, **cluster.env))
 except ClusterError as e:
     sys.exit(f"the one-node SLURM cluster failed: {e}")
 

@@ -50,7 +50,12 @@ function(ecgtwin_add_gtest name)
     list(APPEND labels verification)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "ECGTWIN_SHARED=${ECGTWIN_SHARED}" LABELS "${labels}")
+    PROPERTIES ENVIRONMENT "ECGTWIN_SHARED=${ECGTWIN_SHARED}")
+  # gtest_discover_tests passes a list-valued property on as separate words, so the labels
+  # are set by a ctest include file that runs after the discovered list (${name}_TESTS).
+  set(label_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+  file(WRITE "${label_file}" "if(DEFINED ${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${labels}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${label_file}")
 endfunction()
 
 # ecgtwin_add_cli_test(NAME n ARGS verb a b ... [EXIT code] [STDERR_REGEX re]

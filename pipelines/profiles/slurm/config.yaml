@@ -11,19 +11,18 @@ restart-times: 1
 rerun-incomplete: true
 printshellcmds: true
 keep-going: true
-# Memory (MB) and time (minutes) from measured peaks, with about 50 % margin, for models
-# up to the paper preset (10.7M tets, 1.7M nodes); docs/howto-slurm.md gives the figures.
-# Every other rule (ECG, metrics, electrodes, Eikonal, report) stays below 1 GB.
+# Memory (MB) and time (minutes) from measured peaks, scaled to the paper preset (10.7M
+# tets, 1.7M nodes) with a margin; docs/howto-slurm.md gives the measurements.
 default-resources:
-  - mem_mb=2000
+  - mem_mb=4000
   - runtime=30
 set-resources:
-  - leadfield_reference:mem_mb=6000
-  - leadfield_grid:mem_mb=6000
-  - leadfield_tissue:mem_mb=6000
-  - leadfield_set:mem_mb=6000
-  - leadfield_variant:mem_mb=6000
-  - bspm:mem_mb=6000
+  - leadfield_reference:mem_mb=10000
+  - leadfield_grid:mem_mb=10000
+  - leadfield_tissue:mem_mb=10000
+  - leadfield_set:mem_mb=10000
+  - leadfield_variant:mem_mb=10000
+  - bspm:mem_mb=10000
   - halo:mem_mb=5000
   - halo:runtime=60
   - remesh:mem_mb=2500

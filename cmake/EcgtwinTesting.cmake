@@ -17,8 +17,10 @@ find_package(GTest REQUIRED)
 
 # Python tests that compare with a peer or an analytic answer rather than only the CLI.
 set(ECGTWIN_VERIFICATION_REGEX "(howto|_vs_|meshio|external|solvers|verification|robustness|deterministic|real_heart|morph)")
-# Tests too slow for the quick label (measured: tens of seconds to minutes each).
-set(ECGTWIN_SLOW_TESTS "")
+# Tests too slow for the quick label: each takes several seconds on an idle 2-core machine
+# (the sample-anatomy generation, remeshing, the 1M-node-class verification solves, the
+# external readers). A regular expression on the ctest name (GoogleTest: Suite.Test).
+set(ECGTWIN_SLOW_TESTS_REGEX "^(TinyAnatomy[.]|SkinLayer[.]Tiny|Anatomy[.]Oversized|anatomy_deterministic|anatomy_heart_too_big|anatomy_real_heart|ConcentricShells[.]|AmgSolver[.]|Remesh[.]IsDeterministic|remesh_|io_vtk_external_clients|ecg_pipeline_tiny|leadfield_solvers_tiny|axes_pipeline)")
 
 # ecgtwin_test_labels(OUT name kind): the default labels of test `name` of kind
 # gtest|cli|python.
@@ -32,7 +34,7 @@ function(ecgtwin_test_labels out name kind)
   else()
     set(labels cli)
   endif()
-  if(NOT labels STREQUAL "pipeline" AND NOT name IN_LIST ECGTWIN_SLOW_TESTS)
+  if(NOT labels STREQUAL "pipeline" AND NOT name MATCHES "${ECGTWIN_SLOW_TESTS_REGEX}")
     list(APPEND labels quick)
   endif()
   set(${out} "${labels}" PARENT_SCOPE)
@@ -54,7 +56,15 @@ function(ecgtwin_add_gtest name)
   # gtest_discover_tests passes a list-valued property on as separate words, so the labels
   # are set by a ctest include file that runs after the discovered list (${name}_TESTS).
   set(label_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
-  file(WRITE "${label_file}" "if(DEFINED ${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${labels}\")\nendif()\n")
+  list(REMOVE_ITEM labels quick)
+  file(WRITE "${label_file}" "foreach(test IN LISTS ${name}_TESTS)
+  set(labels \"${labels}\")
+  if(NOT test MATCHES \"${ECGTWIN_SLOW_TESTS_REGEX}\")
+    list(APPEND labels quick)
+  endif()
+  set_tests_properties(\"\${test}\" PROPERTIES LABELS \"\${labels}\")
+endforeach()
+")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${label_file}")
 endfunction()
 

@@ -8,7 +8,7 @@
 #   pipeline      the study through Make, Snakemake and SLURM (tests/pipeline, tests/slurm)
 #   fuzz          the bounded libFuzzer run (set by tests/io_formats)
 #   install       cmake --install, the package config, man pages, completion
-#   quick         every test of a few seconds: `ctest -L quick -j2` under 2 minutes
+#   quick         every test of a few seconds (`ctest -L quick -j2`)
 # A folder may override them with set_tests_properties(... LABELS ...); the defaults go by
 # kind and by name (a GoogleTest executable with a *verification* source is also
 # `verification`).

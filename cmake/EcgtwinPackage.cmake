@@ -29,11 +29,12 @@ else()
   message(WARNING "no Debian package owns ${gmsh_file}: the .deb will not depend on Gmsh")
 endif()
 # Not found by shlibdeps: the man and completion files need nothing; the pipelines need
-# make or snakemake and Debian's python3 with numpy/scipy/matplotlib (suggested only).
+# make or snakemake and Debian's python3 with numpy, scipy, matplotlib, meshio and VTK
+# (the report; suggested only).
 # CHOLMOD is several times faster with OpenBLAS than with the reference BLAS.
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS "libopenblas0-pthread")
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SUGGESTS
-    "make, snakemake, python3-numpy, python3-scipy, python3-matplotlib, python3-meshio")
+    "make, snakemake, python3-numpy, python3-scipy, python3-matplotlib, python3-meshio, python3-vtk9")
 set(CPACK_DEBIAN_RUNTIME_DESCRIPTION
 "${PROJECT_DESCRIPTION}
  One command-line tool, ecgtwin, with one verb per step (anatomy, halo, remesh,

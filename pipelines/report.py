@@ -158,12 +158,34 @@ def conductivity(page, study, t, ref):
     return metrics
 
 
+def anatomy_not_run_reason(A):
+    """Why the anatomical variation has no metrics: asked to skip (ANATOMY=skip reaches the
+    recipe's environment from make's command line or environment), every variant refused,
+    stopped part way (the first missing step), or no halo remesher in the binary."""
+    if os.environ.get("ANATOMY", "") == "skip":
+        return "skipped by request (`ANATOMY=skip`)"
+    plans = [os.path.join(A, p) for p in ("plan_study.json", "plan_sobol.json")]
+    plans = [read_json(p) for p in plans if os.path.exists(p)]
+    if plans and not any(p.get("variants") for p in plans):
+        refused = sum(len(p.get("refused", [])) for p in plans)
+        return f"every variant ({refused}) was refused by the clearance check"
+    steps = [("halo/halo.json", "`ecgtwin halo` did not finish"), ("axes.json", "`ecgtwin axes` did not finish"),
+             ("plan_study.json", "`ecgtwin cohort` did not finish"),
+             ("v/ref/model.vtu", "`ecgtwin remesh` of the unmoved heart did not finish")]
+    if os.path.isdir(A):
+        for rel, why in steps:
+            if not os.path.exists(os.path.join(A, rel)):
+                return why + f" (no {rel}; see the build log)"
+        return "the variants' ECGs did not finish (no metrics.csv; see the build log)"
+    return "the halo remesher (`ecgtwin halo`, `ecgtwin remesh`) was not available"
+
+
 def anatomy(page, study):
     A = os.path.join(study, "anatomy")
     page.h(2, "Anatomical variation (heart position, orientation, size; combined Sobol variants)")
     mf = os.path.join(A, "metrics.csv")
     if not os.path.exists(mf):
-        page.p("Not run: the halo remesher (`ecgtwin halo`, `ecgtwin remesh`) was not available.")
+        page.p("Not run: " + anatomy_not_run_reason(A) + ".")
         return None
     metrics = read_metrics(mf)
     ecg = lambda v: os.path.join(A, "ecg", v + ".csv")  # noqa: E731

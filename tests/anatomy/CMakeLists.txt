@@ -11,3 +11,5 @@ ecgtwin_add_cli_test(NAME anatomy_no_output ARGS anatomy --preset micro EXIT 2)
 ecgtwin_add_python_test(NAME anatomy_real_heart SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/real_heart.py)
 ecgtwin_add_cli_test(NAME anatomy_fat_prisms_needs_skin ARGS anatomy --preset micro --fat-prisms -o m.vtu
   EXIT 2 STDERR_REGEX "need --skin-thickness" ABSENT m.vtu m.json)
+# The report's reason when the anatomical variation did not run (ANATOMY=skip, refusals, a failed step).
+ecgtwin_add_python_test(NAME anatomy_report_reason SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/report_reason.py)

@@ -7,6 +7,7 @@
 #include "anatomy/mesh_statistics.h"
 #include "anatomy/sites.h"
 #include "anatomy/skin_layer.h"
+#include "anatomy/tissue_repair.h"
 #include "anatomy/transmural.h"
 #include "anatomy/wall_islands.h"
 #include "geometry/atomic_file.h"
@@ -19,6 +20,8 @@
 #include <array>
 #include <map>
 #include <optional>
+#include <sstream>
+#include <cmath>
 
 namespace ecgtwin::anatomy {
 namespace {
@@ -144,8 +147,76 @@ TorsoDims preset_dims(const AnatomyPreset& preset, TorsoDims d) {
   return d;
 }
 
+namespace {
+
+// Whether every point keeps `margin` from forbidden tissue (probed at margin/2 and margin
+// in 26 directions); `shift` moves the points (the heart moves with the scaled torso).
+bool heart_points_clear(const TorsoDims& d, const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& shift,
+                        double margin, Eigen::Vector3d& worst) {
+  for (const Eigen::Vector3d& x : pts)
+    if (clearance_to_forbidden(d, x + shift, margin) < margin) {
+      worst = x + shift;
+      return false;
+    }
+  return true;
+}
+
+// The smallest torso scale (1, 1.01, ..., max) that clears the placed heart; its
+// clearance is measured for the sidecar. Throws AlgorithmError naming the point.
+double fit_torso_scale(const TorsoDims& d, const PlacedHeart& h, const AnatomyOptions& o, double& clearance) {
+  Eigen::Vector3d worst = Eigen::Vector3d::Zero();
+  const int steps = int(std::lround((o.max_torso_scale - 1) / 0.01));
+  for (int k = 0; k <= steps; ++k) {
+    const double s = 1 + 0.01 * k;
+    const TorsoDims ds = scale_torso(d, s);
+    if (!heart_points_clear(ds, h.points, (s - 1) * d.heart_origin, o.heart_margin, worst)) continue;
+    clearance = 1e300;
+    for (const Eigen::Vector3d& x : h.points)
+      clearance = std::min(clearance, clearance_to_forbidden(ds, x + (s - 1) * d.heart_origin, 4 * o.heart_margin));
+    return s;
+  }
+  std::ostringstream os;
+  os << "the heart of " << o.heart_surface << " does not fit in the torso even scaled by " << o.max_torso_scale
+     << ": its point (" << worst.x() << ", " << worst.y() << ", " << worst.z() << ") mm stays within "
+     << o.heart_margin << " mm of bone, fat, skin or the outside (heart scale " << d.heart_scale << ")";
+  throw AlgorithmError(os.str());
+}
+
+} // namespace
+
+namespace {
+
+// The submesh that is repaired and checked: the heart (what `halo` cuts out and the
+// Eikonal runs on). The other tissues are counted in the sidecar: on the real heart the
+// wall is one to three tets thick and pinches everywhere, and tiny tags fat and bone by
+// volume fraction (blocky by design).
+std::vector<TissueGroup> tissue_groups(bool with_endo) {
+  std::vector<TissueGroup> g{{"heart", {kMyo, kLv, kRv}}};
+  if (with_endo) g[0].tags.push_back(kEndo);
+  return g;
+}
+
+std::vector<TissueGroup> counted_groups() {
+  return {{"heart wall", {kMyo, kEndo}}, {"lv_blood", {kLv}}, {"rv_blood", {kRv}}, {"lungs", {kLungs}},
+          {"liver", {8}}, {"bone", {kBone}}, {"fat", {kFat}}, {"skin", {kSkin}}, {"torso", {kTorso}}};
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string s;
+  for (const auto& x : items) s += (s.empty() ? "" : "; ") + x;
+  return s;
+}
+
+nlohmann::json repair_json(const TissueRepairReport& r) {
+  return {{"rounds", r.rounds}, {"retagged_tets", r.retagged}, {"nonmanifold_edges", r.edges},
+          {"nonmanifold_vertices", r.vertices}, {"groups", r.repaired}};
+}
+
+} // namespace
+
 Anatomy generate_anatomy(const AnatomyOptions& o) {
-  const TorsoDims d = preset_dims(o.preset, o.dims);
+  TorsoDims d = preset_dims(o.preset, o.dims);
+  double torso_scale = 1, fit_clearance = -1;
   AnatomyPreset pr = o.preset;
   if (!o.heart_surface.empty() && pr.surface_heart_size > 0) pr.heart_size = pr.surface_heart_size;
   if (!o.heart_surface.empty() && pr.surface_ramp > 0) pr.ramp = pr.surface_ramp;
@@ -154,6 +225,14 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
   if (!o.heart_surface.empty()) {
     say(o, "reading and placing the heart surface " + o.heart_surface);
     real = place_heart_surface(o.heart_surface, d);
+    if (o.fit_torso) {
+      torso_scale = fit_torso_scale(d, *real, o, fit_clearance);
+      if (torso_scale != 1) {
+        say(o, "torso scaled by " + std::to_string(torso_scale) + " to fit the heart");
+        d = scale_torso(d, torso_scale);
+        real = place_heart_surface(o.heart_surface, d);
+      }
+    }
     heart = [&r = *real](const Eigen::Vector3d& x) { return heart_surface_label(r, x); };
     check_heart_fits(d, 1.5, heart, real->lo, real->hi, o.heart_surface);
   } else {
@@ -247,6 +326,12 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
              std::to_string(layer_sliver->min_after_deg) + " deg");
   }
 
+  // Every tissue submesh and the heart manifold (repaired by re-tagging a few tets).
+  const TissueRepairReport repair = repair_tissue_submeshes(m, tissue_groups(false));
+  if (repair.retagged > 0) say(o, "tissue submeshes: " + std::to_string(repair.retagged) + " tets re-tagged (" +
+                                      std::to_string(repair.edges) + " non-manifold edges, " +
+                                      std::to_string(repair.vertices) + " vertices; " + join(repair.repaired) + ")");
+
   // Transmural coordinate on the wall; endocardial layer; fibres.
   const Eigen::Index nv = m.V.rows(), nt = m.T.rows();
   std::vector<bool> wall(static_cast<size_t>(nt)), wall_node(static_cast<size_t>(nv)),
@@ -285,6 +370,11 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
     if (on_endo >= 3 || mean < o.endo_fraction) m.tag(t) = kEndo;
   }
   rule_based_fibres(m, wall, phi, hf.l);
+  // The heart again with its endocardial layer (which only re-tags wall tets: no change to
+  // the heart's submesh), then refused if anything is left.
+  const TissueRepairReport endo_repair = repair_tissue_submeshes(m, tissue_groups(true), {kMyo, kEndo});
+  check_tissue_submeshes(m, tissue_groups(true));
+  const std::vector<std::string> counted = count_tissue_defects(m, counted_groups());
 
   std::vector<Site> sites = fascicle_sites(d);
   if (real) // the analytic sites moved onto the nearest point of the real endocardium
@@ -399,6 +489,9 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
                          {"bad_after", layer_sliver->bad_after}, {"max_displacement", layer_sliver->max_displacement}};
     if (fat_layer) out.sidecar["fat_layer"] = layer_json(*fat_layer);
   }
+  out.sidecar["tissue_repair"] = {{"before_fibres", repair_json(repair)}, {"endocardium", repair_json(endo_repair)},
+                                  {"checked", "the model and the heart submesh: manifold edges and vertices, no defect"},
+                                  {"counted_only", counted}};
   if (real) {
     nlohmann::json rot = nlohmann::json::array();
     for (int i = 0; i < 3; ++i) rot.push_back(xyz(real->rotation.row(i).transpose()));
@@ -407,6 +500,10 @@ Anatomy generate_anatomy(const AnatomyOptions& o) {
         {"placement", "x_torso = offset + scale * rotation * x_file; LV base rim centre at base_centre - base * l"},
         {"enclosed_ml", {{"wall", real->wall_ml}, {"lv_blood", real->lv_ml}, {"rv_blood", real->rv_ml}}},
         {"rim_vertices", {{"lv", real->rim_lv}, {"rv", real->rim_rv}}},
+        {"torso_fit", {{"enabled", o.fit_torso}, {"torso_scale", torso_scale}, {"margin", o.heart_margin},
+                       {"clearance", fit_clearance},
+                       {"rule", "smallest torso scale (steps of 0.01 from 1) at which every heart vertex keeps the "
+                                "margin from bone, fat, skin and the outside; skin, fat and the heart keep their size"}}},
         {"note", "dims.lv and dims.rv describe the analytic heart, which is not used"}};
   }
   return out;

@@ -55,6 +55,13 @@ struct AnatomyOptions {
   double site_radius = 5;          ///< mm, radius of each stimulus site
   /// A real biventricular surface (heart_surface.h) replacing the analytic heart; "" = analytic.
   std::string heart_surface;
+  /// With heart_surface: scale the torso and its organs (scale_torso) by the smallest
+  /// factor in [1, max_torso_scale] (steps of 0.01) at which every vertex of the placed
+  /// heart keeps heart_margin mm from bone, fat, skin and the outside. false: the adult
+  /// default torso, refused if the heart does not fit.
+  bool fit_torso = true;
+  double heart_margin = 3;         ///< mm
+  double max_torso_scale = 1.6;
   std::function<void(const std::string&)> progress; ///< optional log lines
 };
 

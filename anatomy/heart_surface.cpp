@@ -168,6 +168,7 @@ PlacedHeart place_heart_surface(const std::string& path, const TorsoDims& d, con
   for (Eigen::Index v = 0; v < nv; ++v) {
     const Eigen::Vector3d x = h.offset + h.scale * h.rotation * s.V.row(v).transpose();
     pts[size_t(v)] = pt(x);
+    h.points.push_back(x);
     h.lo = h.lo.cwiseMin(x);
     h.hi = h.hi.cwiseMax(x);
     if (vclass[size_t(v)] == o.epicardium && x.dot(h.frame.l) > far) { far = x.dot(h.frame.l); h.apex = x; }

@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace ecgtwin::anatomy {
 
@@ -29,6 +30,7 @@ struct PlacedHeart {
   double wall_ml = 0, lv_ml = 0, rv_ml = 0; ///< enclosed volumes of the placed surfaces
   Eigen::Vector3d apex;             ///< the epicardial point farthest along frame.l, mm
   int rim_lv = 0, rim_rv = 0;       ///< vertices on the closed base rim of each cavity
+  std::vector<Eigen::Vector3d> points; ///< every placed vertex of the surface, mm (torso fit)
 };
 
 /// Reads `path` (any surface format of read_surface; mm). A face's class is the largest

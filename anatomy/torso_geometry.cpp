@@ -207,6 +207,36 @@ void check_heart_fits(const TorsoDims& d, double h, const HeartLabel& heart, con
   });
 }
 
+TorsoDims scale_torso(const TorsoDims& d, double s) {
+  TorsoDims t = d;
+  t.a *= s, t.b *= s, t.c *= s;
+  t.lung_left = {d.lung_left.c * s, d.lung_left.r * s};
+  t.liver = {d.liver.c * s, d.liver.r * s};
+  t.spine_radius *= s, t.spine_y *= s, t.spine_z0 *= s, t.spine_z1 *= s;
+  t.sternum_c *= s, t.sternum_r *= s;
+  t.rib_z0 *= s, t.rib_dz *= s;
+  t.heart_origin *= s;
+  return t;
+}
+
+double clearance_to_forbidden(const TorsoDims& d, const Eigen::Vector3d& x, double probe) {
+  auto forbidden = [&](const Eigen::Vector3d& y) {
+    const int t = non_heart_label(d, y);
+    return t == 0 || t == kSkin || t == kFat || t == kBone;
+  };
+  if (forbidden(x)) return 0;
+  for (int step = 1; step <= 4; ++step) {
+    const double r = probe * step / 4.0;
+    for (int i = -1; i <= 1; ++i)
+      for (int j = -1; j <= 1; ++j)
+        for (int k = -1; k <= 1; ++k) {
+          if (i == 0 && j == 0 && k == 0) continue;
+          if (forbidden(x + r * Eigen::Vector3d(i, j, k).normalized())) return r;
+        }
+  }
+  return probe;
+}
+
 Eigen::Vector3d skin_point(const TorsoDims& d, double azimuth_rad, double z) {
   const double cs = std::cos(azimuth_rad), sn = std::sin(azimuth_rad);
   const double rest = 1.0 - std::pow(z / d.c, kTorsoPower);

@@ -83,6 +83,16 @@ std::map<int, double> analytic_volumes(const TorsoDims& d, double h, const Heart
 void check_heart_fits(const TorsoDims& d, double h, const HeartLabel& heart, const Eigen::Vector3d& lo,
                       const Eigen::Vector3d& hi, const std::string& what);
 
+/// The torso scaled by `s` about its centre: the torso, lungs, liver, spine, sternum, rib
+/// levels and the heart's base centre (heart_origin) move and grow by s; the skin and fat
+/// thicknesses, the rib cross-section and the heart itself are unchanged.
+TorsoDims scale_torso(const TorsoDims& d, double s);
+
+/// The smallest distance (mm, capped at `probe`) from x to bone, fat, skin or the
+/// outside of the torso without the heart, by probing 26 directions at `probe`/4 steps; 0
+/// if x itself is in one of them.
+double clearance_to_forbidden(const TorsoDims& d, const Eigen::Vector3d& x, double probe);
+
 /// Point on the outer skin surface seen from the SI axis at height z in direction
 /// (cos, sin) of angle `azimuth_rad` in the x–y plane (0 = +x, pi/2 = anterior).
 Eigen::Vector3d skin_point(const TorsoDims& d, double azimuth_rad, double z);

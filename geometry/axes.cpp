@@ -6,6 +6,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
+#include <tuple>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -119,63 +121,10 @@ void require_axes_tags(const TagTable& table) {
       throw UsageError(std::string("the tag table has no '") + pool + "' (needed for the cardiac axes)");
 }
 
-CardiacAxes compute_axes(const TetMesh& m, const TagTable& table, const AxesOptions& o) {
-  require_axes_tags(table);
-  const std::vector<int> heart = table.of(heart_tissues());
-  const auto heart_in = mask_of(m.tag, heart);
-  const SolidMoments h = moments_of(m, heart_in);
-  if (!(h.volume > 0))
-    throw AlgorithmError("the mesh has no heart cells (tissues myocardium, endocardium, atria, *_blood)");
-  const SolidMoments lv = solid_moments(m, table.of("lv_blood"));
-  const SolidMoments rv = solid_moments(m, table.of("rv_blood"));
-  if (!(lv.volume > 0)) throw AlgorithmError("the mesh has no LV blood pool (tissue 'lv_blood')");
-  if (!(rv.volume > 0)) throw AlgorithmError("the mesh has no RV blood pool (tissue 'rv_blood')");
+namespace {
 
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(h.covariance);
-  const Eigen::Vector3d ev = es.eigenvalues().reverse();
-  const double gap = (ev[0] - ev[1]) / ev[0];
-  if (!(gap >= o.min_eigen_gap))
-    throw AlgorithmError("the heart's long axis is ill-defined: the two largest eigenvalues " +
-                         fmt(ev[0]) + " and " + fmt(ev[1]) + " mm² differ by " + fmt(100 * gap) +
-                         "% (< " + fmt(100 * o.min_eigen_gap) + "%)");
-  CardiacAxes a;
-  a.eigenvalues = ev;
-  a.centre_of_mass = h.centroid;
-  a.heart_volume = h.volume;
-  a.lv_centre = lv.centroid;
-  a.rv_centre = rv.centroid;
-  a.origin = lv.centroid;
-  Eigen::Vector3d ab = es.eigenvectors().col(2).normalized();
-
-  const double vent_vol = lv.volume + rv.volume;
-  const Eigen::Vector3d vent = (lv.volume * lv.centroid + rv.volume * rv.centroid) / vent_vol;
-  const SolidMoments atria = solid_moments(m, table.of(std::vector<std::string>{"la_blood", "ra_blood"}));
-  if (!table.of(std::vector<std::string>{"la_blood", "ra_blood"}).empty() && atria.volume > 0) {
-    if ((vent - atria.centroid).dot(ab) < 0) ab = -ab;
-    a.ab_orientation = "away from the atrial blood pools (la_blood, ra_blood)";
-  } else {
-    double lo = 0, hi = 0;
-    for (Eigen::Index t = 0; t < m.T.rows(); ++t) {
-      if (!heart_in[size_t(t)]) continue;
-      for (int k = 0; k < 4; ++k) {
-        const double s = (m.V.row(m.T(t, k)).transpose() - vent).dot(ab);
-        lo = std::min(lo, s);
-        hi = std::max(hi, s);
-      }
-    }
-    if (-lo > hi) ab = -ab;
-    a.ab_orientation = "towards the end of the heart farther from the ventricular blood-pool centroid";
-  }
-  a.ab = ab;
-  const Eigen::Vector3d d = rv.centroid - lv.centroid;
-  const Eigen::Vector3d rl = d - d.dot(ab) * ab;
-  const double angle = std::atan2(rl.norm(), std::abs(d.dot(ab))) * 180.0 / M_PI;
-  if (!(angle >= o.min_rl_angle_deg))
-    throw AlgorithmError("the RL axis is ill-defined: the LV->RV blood-pool vector is " + fmt(angle) +
-                         " degrees from AB (< " + fmt(o.min_rl_angle_deg) + ")");
-  a.rl = rl.normalized();
-  a.pa = a.ab.cross(a.rl);
-
+// The torso axes: the model frame, or the PCA of the non-heart cells.
+void torso_axes(const TetMesh& m, const std::vector<char>& heart_in, const AxesOptions& o, CardiacAxes& a) {
   a.torso_frame = o.torso;
   if (o.torso == TorsoFrame::pca) {
     std::vector<char> rest(heart_in.size());
@@ -199,6 +148,223 @@ CardiacAxes compute_axes(const TetMesh& m, const TagTable& table, const AxesOpti
     a.torso_pa = pav.normalized();
     a.torso_si = si.normalized();
   }
+}
+
+} // namespace
+
+namespace {
+
+double angle_between(const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+  return std::atan2(u.cross(v).norm(), u.dot(v)) * 180.0 / M_PI;
+}
+
+// The blood pools' openings: faces of blood-pool tets that no other heart tet shares (the
+// valve openings / base cut of a heart without atria). Area, centroid, area covariance.
+struct Openings {
+  double area = 0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
+
+Openings find_openings(const TetMesh& m, const std::vector<char>& heart_in, const std::vector<char>& pool_in) {
+  static const int face_of[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  std::vector<std::array<int, 4>> faces; // three sorted node ids, then the tet
+  for (Eigen::Index t = 0; t < m.T.rows(); ++t) {
+    if (!heart_in[size_t(t)]) continue;
+    for (const auto& f : face_of) {
+      std::array<int, 4> k{m.T(t, f[0]), m.T(t, f[1]), m.T(t, f[2]), int(t)};
+      std::sort(k.begin(), k.begin() + 3);
+      faces.push_back(k);
+    }
+  }
+  std::sort(faces.begin(), faces.end());
+  Openings o;
+  if (faces.empty()) return o;
+  const Eigen::Vector3d ref = m.V.row(faces[0][0]);
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (size_t i = 0; i < faces.size();) {
+    size_t j = i + 1;
+    while (j < faces.size() && std::equal(faces[i].begin(), faces[i].begin() + 3, faces[j].begin())) ++j;
+    if (j == i + 1 && pool_in[size_t(faces[i][3])]) {
+      Eigen::Vector3d v[3];
+      for (int k = 0; k < 3; ++k) v[k] = m.V.row(faces[i][size_t(k)]).transpose() - ref;
+      const double area = 0.5 * (v[1] - v[0]).cross(v[2] - v[0]).norm();
+      const Eigen::Vector3d sum = v[0] + v[1] + v[2];
+      Eigen::Matrix3d outer = sum * sum.transpose();
+      for (const auto& x : v) outer += x * x.transpose();
+      o.area += area;
+      first += area / 3.0 * sum;
+      second += area / 12.0 * outer; // exact ∫ x xᵀ over a triangle
+    }
+    i = j;
+  }
+  if (!(o.area > 0)) return o;
+  const Eigen::Vector3d c = first / o.area;
+  o.centre = c + ref;
+  o.covariance = second / o.area - c * c.transpose();
+  return o;
+}
+
+// First principal axis of a covariance; valid when the two largest eigenvalues differ by
+// at least `min_gap` (relative).
+AxisCandidate principal_axis(const std::string& name, const Eigen::Matrix3d& cov, double min_gap,
+                             const std::string& what) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  const Eigen::Vector3d ev = es.eigenvalues().reverse();
+  AxisCandidate c;
+  c.name = name;
+  c.axis = es.eigenvectors().col(2).normalized();
+  const double gap = (ev[0] - ev[1]) / ev[0];
+  c.valid = gap >= min_gap;
+  c.note = c.valid ? "first principal axis of the " + what
+                   : "the " + what + "'s long axis is ill-defined: the two largest eigenvalues " + fmt(ev[0]) +
+                         " and " + fmt(ev[1]) + " mm² differ by " + fmt(100 * gap) + "% (< " + fmt(100 * min_gap) + "%)";
+  return c;
+}
+
+// Normal of the least-squares plane of the openings; refused when they are not planar
+// (smallest / middle eigenvalue of their area covariance above 0.1).
+AxisCandidate base_normal_of(const Openings& op) {
+  AxisCandidate c;
+  c.name = "base_normal";
+  if (!(op.area > 0)) {
+    c.note = "the blood pools have no opening (closed heart)";
+    return c;
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(op.covariance);
+  const Eigen::Vector3d mu = es.eigenvalues(); // ascending
+  c.axis = es.eigenvectors().col(0).normalized();
+  c.valid = mu[0] <= 0.1 * mu[1];
+  c.note = c.valid ? "normal of the plane fitted to the blood pools' openings (" + fmt(op.area) + " mm²)"
+                   : "the blood pools' openings are not planar (eigenvalues " + fmt(mu[0]) + ", " + fmt(mu[1]) +
+                         " mm²)";
+  return c;
+}
+
+// The end of the heart's extent along `ab` farther from `vent` is the apex: +1 or −1.
+double extent_sign(const TetMesh& m, const std::vector<char>& heart_in, const Eigen::Vector3d& vent,
+                   const Eigen::Vector3d& ab) {
+  double lo = 0, hi = 0;
+  for (Eigen::Index t = 0; t < m.T.rows(); ++t) {
+    if (!heart_in[size_t(t)]) continue;
+    for (int k = 0; k < 4; ++k) {
+      const double s = (m.V.row(m.T(t, k)).transpose() - vent).dot(ab);
+      lo = std::min(lo, s);
+      hi = std::max(hi, s);
+    }
+  }
+  return -lo > hi ? -1.0 : 1.0;
+}
+
+// Base centre → the heart point farthest along the (oriented) base normal.
+AxisCandidate apex_base_of(const TetMesh& m, const std::vector<char>& heart_in, const Openings& op,
+                           const AxisCandidate& normal) {
+  AxisCandidate c;
+  c.name = "apex_base";
+  if (!normal.valid) {
+    c.note = "needs the base normal: " + normal.note;
+    return c;
+  }
+  double far = -1e300;
+  Eigen::Vector3d apex = op.centre;
+  for (Eigen::Index t = 0; t < m.T.rows(); ++t) {
+    if (!heart_in[size_t(t)]) continue;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d x = m.V.row(m.T(t, k)).transpose();
+      if ((x - op.centre).dot(normal.axis) > far) { far = (x - op.centre).dot(normal.axis); apex = x; }
+    }
+  }
+  c.valid = (apex - op.centre).norm() > 0;
+  c.axis = c.valid ? Eigen::Vector3d((apex - op.centre).normalized()) : Eigen::Vector3d::Zero();
+  c.note = "from the openings' centre to the apex (the heart point farthest along base_normal), " +
+           fmt((apex - op.centre).norm()) + " mm";
+  return c;
+}
+
+const AxisCandidate& candidate(const std::vector<AxisCandidate>& c, const std::string& name) {
+  for (const auto& x : c)
+    if (x.name == name) return x;
+  throw UsageError("unknown long-axis candidate '" + name + "' (pca, base_normal, lv_cavity, apex_base)");
+}
+
+// The rule of compute_axes: which candidate is AB, and why.
+std::pair<std::string, std::string> choose_long_axis(const std::vector<AxisCandidate>& c, bool has_atria,
+                                                     const AxesOptions& o) {
+  if (o.long_axis != "auto") return {candidate(c, o.long_axis).name, "requested (--long-axis " + o.long_axis + ")"};
+  const AxisCandidate &pca = candidate(c, "pca"), &base = candidate(c, "base_normal");
+  if (has_atria) return {"pca", "the heart has atria: first principal axis (the study's definition)"};
+  if (!base.valid) return {"pca", "first principal axis (the study's definition); no base normal: " + base.note};
+  const double angle = angle_between(pca.axis, base.axis);
+  if (pca.valid && angle <= o.max_pca_to_base_deg)
+    return {"pca", "first principal axis (the study's definition): " + fmt(angle) + " degrees from the base normal (<= " +
+                       fmt(o.max_pca_to_base_deg) + ")"};
+  return {"base_normal", "base normal: the first principal axis is " + fmt(angle) + " degrees from it (> " +
+                             fmt(o.max_pca_to_base_deg) + ", the heart is broader than long)" +
+                             (pca.valid ? "" : "; " + pca.note)};
+}
+
+} // namespace
+
+CardiacAxes compute_axes(const TetMesh& m, const TagTable& table, const AxesOptions& o) {
+  require_axes_tags(table);
+  const std::vector<int> heart = table.of(heart_tissues());
+  const auto heart_in = mask_of(m.tag, heart);
+  const SolidMoments h = moments_of(m, heart_in);
+  if (!(h.volume > 0))
+    throw AlgorithmError("the mesh has no heart cells (tissues myocardium, endocardium, atria, *_blood)");
+  const SolidMoments lv = solid_moments(m, table.of("lv_blood"));
+  const SolidMoments rv = solid_moments(m, table.of("rv_blood"));
+  if (!(lv.volume > 0)) throw AlgorithmError("the mesh has no LV blood pool (tissue 'lv_blood')");
+  if (!(rv.volume > 0)) throw AlgorithmError("the mesh has no RV blood pool (tissue 'rv_blood')");
+
+  CardiacAxes a;
+  a.eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(h.covariance).eigenvalues().reverse();
+  a.centre_of_mass = h.centroid;
+  a.heart_volume = h.volume;
+  a.lv_centre = lv.centroid;
+  a.rv_centre = rv.centroid;
+  a.origin = lv.centroid;
+
+  const Eigen::Vector3d vent = (lv.volume * lv.centroid + rv.volume * rv.centroid) / (lv.volume + rv.volume);
+  const std::vector<int> atrial_tags = table.of(std::vector<std::string>{"la_blood", "ra_blood"});
+  const SolidMoments atria = solid_moments(m, atrial_tags);
+  const bool has_atria = !atrial_tags.empty() && atria.volume > 0;
+  const Openings op = find_openings(m, heart_in, mask_of(m.tag, table.of(std::vector<std::string>{"lv_blood", "rv_blood"})));
+  a.base_area = op.area;
+
+  std::vector<AxisCandidate> cand;
+  cand.push_back(principal_axis("pca", h.covariance, o.min_eigen_gap, "heart"));
+  cand.push_back(base_normal_of(op));
+  cand.push_back(principal_axis("lv_cavity", lv.covariance, o.min_eigen_gap, "LV blood pool"));
+  // Base → apex, the same rule for every candidate.
+  const bool by_openings = !has_atria && cand[1].valid;
+  for (AxisCandidate& c : cand) {
+    double sign = 1;
+    if (has_atria) sign = (vent - atria.centroid).dot(c.axis) < 0 ? -1 : 1;
+    else if (by_openings) sign = (h.centroid - op.centre).dot(c.axis) < 0 ? -1 : 1;
+    else sign = extent_sign(m, heart_in, vent, c.axis);
+    c.axis *= sign;
+  }
+  cand.push_back(apex_base_of(m, heart_in, op, cand[1]));
+  a.ab_orientation = has_atria ? "away from the atrial blood pools (la_blood, ra_blood)"
+                     : by_openings ? "away from the blood pools' openings at the base"
+                                   : "towards the end of the heart farther from the ventricular blood-pool centroid";
+  std::tie(a.long_axis, a.long_axis_rule) = choose_long_axis(cand, has_atria, o);
+  const AxisCandidate& chosen = candidate(cand, a.long_axis);
+  if (!chosen.valid) throw AlgorithmError(chosen.note);
+  a.candidates = cand;
+  const Eigen::Vector3d ab = chosen.axis;
+  a.ab = ab;
+  const Eigen::Vector3d d = rv.centroid - lv.centroid;
+  const Eigen::Vector3d rl = d - d.dot(ab) * ab;
+  const double angle = std::atan2(rl.norm(), std::abs(d.dot(ab))) * 180.0 / M_PI;
+  if (!(angle >= o.min_rl_angle_deg))
+    throw AlgorithmError("the RL axis is ill-defined: the LV->RV blood-pool vector is " + fmt(angle) +
+                         " degrees from AB (" + a.long_axis + ", < " + fmt(o.min_rl_angle_deg) + ")");
+  a.rl = rl.normalized();
+  a.pa = a.ab.cross(a.rl);
+  torso_axes(m, heart_in, o, a);
   return a;
 }
 
@@ -215,6 +381,26 @@ void write_axes(const std::string& path, const CardiacAxes& a) {
   j["rv_centre"] = vec(a.rv_centre);
   j["heart_volume"] = a.heart_volume;
   j["ab_orientation"] = a.ab_orientation;
+  if (!a.long_axis.empty()) {
+    j["long_axis"] = a.long_axis;
+    j["long_axis_rule"] = a.long_axis_rule;
+    j["base_openings_area"] = a.base_area;
+    nlohmann::ordered_json cands = nlohmann::ordered_json::array(), pairs = nlohmann::ordered_json::object();
+    for (const AxisCandidate& c : a.candidates) {
+      nlohmann::ordered_json e = {{"name", c.name}, {"valid", c.valid}, {"note", c.note}};
+      if (c.axis.norm() > 0) {
+        e["axis"] = vec(c.axis);
+        e["angle_to_ab_deg"] = angle_between(c.axis, a.ab);
+      }
+      cands.push_back(e);
+    }
+    for (size_t i = 0; i < a.candidates.size(); ++i)
+      for (size_t k = i + 1; k < a.candidates.size(); ++k)
+        if (a.candidates[i].axis.norm() > 0 && a.candidates[k].axis.norm() > 0)
+          pairs[a.candidates[i].name + "/" + a.candidates[k].name] = angle_between(a.candidates[i].axis, a.candidates[k].axis);
+    j["long_axis_candidates"] = cands;
+    j["candidate_angles_deg"] = pairs;
+  }
   j["torso"] = {{"frame", to_string(a.torso_frame)},
                 {"convention", "RL points to the subject's left, PA to anterior, SI to superior"},
                 {"RL", vec(a.torso_rl)}, {"PA", vec(a.torso_pa)}, {"SI", vec(a.torso_si)}};
@@ -246,6 +432,8 @@ CardiacAxes axes_from_json(const nlohmann::json& j, const std::string& path) {
   a.rv_centre = j.contains("rv_centre") ? get_vec(j, "rv_centre", path) : a.origin;
   if (j.contains("heart_volume") && j["heart_volume"].is_number()) a.heart_volume = j["heart_volume"];
   if (j.contains("ab_orientation") && j["ab_orientation"].is_string()) a.ab_orientation = j["ab_orientation"];
+  if (j.contains("long_axis") && j["long_axis"].is_string()) a.long_axis = j["long_axis"];
+  if (j.contains("long_axis_rule") && j["long_axis_rule"].is_string()) a.long_axis_rule = j["long_axis_rule"];
   a.has_torso = j.contains("torso");
   if (a.has_torso) {
     const auto& t = j["torso"];

@@ -20,9 +20,23 @@ struct AxesOptions {
   double min_eigen_gap = 0.05;
   /// RL is refused when the LV→RV vector is within this angle (degrees) of AB. Default 10.
   double min_rl_angle_deg = 10.0;
+  /// Long-axis rule (see compute_axes): "auto", or force one candidate: "pca",
+  /// "base_normal", "lv_cavity", "apex_base".
+  std::string long_axis = "auto";
+  /// auto: the first principal axis is kept while it is within this angle (degrees) of
+  /// the base-plane normal. Default 20.
+  double max_pca_to_base_deg = 20.0;
   TorsoFrame torso = TorsoFrame::model;
   /// Torso PCA: refused when two eigenvalues are closer than this relative gap. 0.02.
   double min_torso_gap = 0.02;
+};
+
+/// One long-axis candidate (unit, base → apex), or why it could not be computed.
+struct AxisCandidate {
+  std::string name;            ///< pca, base_normal, lv_cavity, apex_base
+  bool valid = false;
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+  std::string note;            ///< how it was computed, or why it is not valid
 };
 
 /// The axes of one model. Unit vectors; (ab, rl, pa) and (torso_rl, torso_pa, torso_si) are
@@ -37,6 +51,10 @@ struct CardiacAxes {
   Eigen::Vector3d lv_centre, rv_centre; ///< blood-pool centroids, mm
   double heart_volume = 0;         ///< mm³
   std::string ab_orientation;      ///< how base → apex was decided (see compute_axes)
+  std::string long_axis;           ///< the candidate AB is (pca, base_normal, ...)
+  std::string long_axis_rule;      ///< why that candidate was chosen
+  std::vector<AxisCandidate> candidates; ///< every candidate (empty in an old axes.json)
+  double base_area = 0;            ///< mm², the blood pools' openings (0: closed heart)
   TorsoFrame torso_frame = TorsoFrame::model;
   Eigen::Vector3d torso_rl{1, 0, 0}; ///< towards the subject's left
   Eigen::Vector3d torso_pa{0, 1, 0}; ///< towards anterior
@@ -60,12 +78,18 @@ SolidMoments solid_moments(const TetMesh& m, const std::vector<int>& tags);
 void require_axes_tags(const TagTable& table);
 
 /// Computes the axes of a model or heart submesh (`table` names the tags).
-/// - heart = tets of heart_tissues(); PCA of its solid covariance; AB = the eigenvector
-///   of the largest eigenvalue.
+/// - heart = tets of heart_tissues(). Long-axis candidates: `pca` (eigenvector of the
+///   largest eigenvalue of the heart's solid covariance, the study's definition),
+///   `base_normal` (normal of the plane fitted to the openings: the blood-pool faces not
+///   shared with another heart tet), `lv_cavity` (first principal axis of lv_blood),
+///   `apex_base` (opening centre → the heart point farthest along base_normal).
+/// - rule ("auto"): pca if the model has atrial blood pools or no openings, or if pca is
+///   within max_pca_to_base_deg of base_normal; else base_normal (a biventricular heart
+///   cut at the base is often broader than long, and then pca is its broad axis).
 /// - base → apex: if the table's atrial blood pools (la_blood, ra_blood) are present, the
 ///   apex is on the side away from them (sign of (ventricular − atrial blood centroid)·AB);
-///   else the apex is the end of the heart's extent along AB farther from the ventricular
-///   (LV + RV) blood-pool centroid (the cavities sit in the basal half of the ventricles).
+///   else, with openings, away from them; else the apex is the end of the heart's extent
+///   along AB farther from the ventricular (LV + RV) blood-pool centroid.
 /// Throws UsageError if the table lacks lv_blood/rv_blood, AlgorithmError if the mesh has
 /// no heart, no LV or RV blood cell, near-equal eigenvalues or RL parallel to AB (the
 /// message says which and gives the numbers).

@@ -185,19 +185,24 @@ Clearance ObstacleTree::query(const Points& V, const Tris& F) const {
   // Every vertex closer than r is thus exact, so the minimum is exact and the crossing
   // test below (which needs vertices within their longest edge) sees true distances.
   // Pruned vertices keep d2 = +inf. r is fixed before the parallel loop: deterministic.
+  // The sampled vertices are always queried exactly: the sphere test of a vertex whose
+  // distance is the bound itself can fail by rounding (the sphere's squared radius and the
+  // closest-point distance are computed differently), which left every vertex pruned and
+  // the clearance unset (+inf, an uninitialised closest point). r2 is padded for the same
+  // reason.
   double ub = std::numeric_limits<double>::infinity(), longest = 0;
   for (size_t i = 0; i < ids.size(); i += 64)
     ub = std::min(ub, impl_->tree.squared_distance(pt(V, ids[i])));
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k) longest = std::max(longest, (V.row(F(f, k)) - V.row(F(f, (k + 1) % 3))).squaredNorm());
-  const double r2 = std::max(ub, longest);
+  const double r2 = std::max(ub, longest) * (1 + 1e-9) + 1e-12;
   std::vector<double> d2(ids.size(), std::numeric_limits<double>::infinity());
   std::vector<K::Point_3> closest(ids.size());
   std::vector<size_t> prim(ids.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, ids.size(), 512), [&](const auto& r) {
     for (size_t i = r.begin(); i != r.end(); ++i) {
       const K::Point_3 p = pt(V, ids[i]);
-      if (!impl_->tree.do_intersect(K::Sphere_3(p, r2))) continue;
+      if (i % 64 != 0 && !impl_->tree.do_intersect(K::Sphere_3(p, r2))) continue;
       const auto hit = impl_->tree.closest_point_and_primitive(p);
       closest[i] = hit.first;
       prim[i] = size_t(hit.second - first);
@@ -205,6 +210,9 @@ Clearance ObstacleTree::query(const Points& V, const Tris& F) const {
     }
   });
   const size_t best = size_t(std::min_element(d2.begin(), d2.end()) - d2.begin());
+  if (!std::isfinite(d2[best]))
+    throw AlgorithmError("clearance: no vertex of the heart surface was measured (" + std::to_string(ids.size()) +
+                         " vertices against " + std::to_string(impl_->tris.size()) + " obstacle triangles)");
   Clearance c;
   c.distance = std::sqrt(d2[best]);
   c.heart_point = V.row(ids[best]);

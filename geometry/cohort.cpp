@@ -163,6 +163,11 @@ void add_clearances(CohortPlan& plan, const std::function<Clearance(const Eigen:
   std::vector<Variant> kept;
   for (Variant& v : plan.variants) {
     v.clearance = measure(v.matrix);
+    // An uncomputed clearance is an error, never a null in the plan.
+    if (!std::isfinite(v.clearance.distance) || !v.clearance.heart_point.allFinite() ||
+        !v.clearance.obstacle_point.allFinite() || v.clearance.obstacle.empty())
+      throw AlgorithmError("variant " + v.name + ": the clearance was not computed (distance " +
+                           std::to_string(v.clearance.distance) + " mm against " + against + ")");
     v.has_clearance = true;
     if (v.clearance.distance >= minimum) {
       kept.push_back(v);

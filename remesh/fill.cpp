@@ -5,6 +5,7 @@
 #include "remesh/bounded.h"
 
 #include <gmsh.h>
+#include <cstdio>
 
 #include <tbb/parallel_sort.h>
 
@@ -128,7 +129,7 @@ void canonicalize(RegionMesh& m, int n_fixed) {
     for (int k = 0; k < 4; ++k) m.T(long(t), k) = tets[t][size_t(k)];
 }
 
-std::string check_region(const RegionMesh& m, const Tris& boundary, const Points& fixed) {
+std::string check_region(const RegionMesh& m, const Tris& boundary, const Points& fixed, long n_outside) {
   const long n = fixed.rows();
   if (m.V.rows() < n) return "fewer points than the fixed ones";
   for (long v = 0; v < n; ++v)
@@ -158,14 +159,25 @@ std::string check_region(const RegionMesh& m, const Tris& boundary, const Points
   for (long f = 0; f < boundary.rows(); ++f) {
     std::array<int, 3> a{boundary(f, 0), boundary(f, 1), boundary(f, 2)};
     std::sort(a.begin(), a.end());
-    faces.push_back({a[0], a[1], a[2], 1});
+    faces.push_back({a[0], a[1], a[2], int(f) + 1}); // the boundary row + 1
   }
   tbb::parallel_sort(faces.begin(), faces.end());  // equal faces are equal bits: any order of them is the same
   for (size_t i = 0; i < faces.size();) {
     size_t j = i;
-    int tets = 0, bnd = 0;
-    while (j < faces.size() && std::equal(faces[j].begin(), faces[j].begin() + 3, faces[i].begin())) (faces[j].back() ? bnd : tets) += 1, ++j;
-    const std::string name = "face (" + std::to_string(faces[i][0]) + ", " + std::to_string(faces[i][1]) + ", " + std::to_string(faces[i][2]) + ")";
+    int tets = 0, bnd = 0, row = 0;
+    while (j < faces.size() && std::equal(faces[j].begin(), faces[j].begin() + 3, faces[i].begin())) {
+      (faces[j].back() ? bnd : tets) += 1;
+      row = std::max(row, faces[j].back());
+      ++j;
+    }
+    // The face, where it is, and which surface it belongs to.
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) c += m.V.row(faces[i][size_t(k)]).transpose() / 3.0;
+    char at[96];
+    std::snprintf(at, sizeof at, " at (%.2f, %.2f, %.2f) mm", c.x(), c.y(), c.z());
+    const std::string surface = row == 0 ? "" : n_outside < 0 ? "" : row - 1 < n_outside ? ", outer boundary" : ", heart surface";
+    const std::string name = "face (" + std::to_string(faces[i][0]) + ", " + std::to_string(faces[i][1]) + ", " +
+                             std::to_string(faces[i][2]) + at + surface + ")";
     if (bnd > 1) return "boundary " + name + " given twice";
     if (bnd == 1 && tets != 1) return "boundary " + name + " is used by " + std::to_string(tets) + " tets (expected 1)";
     if (bnd == 0 && tets != 2) return name + " is used by " + std::to_string(tets) + " tet(s) but is not a boundary triangle";
@@ -214,9 +226,37 @@ RegionMesh fill_region(const Points& P, const Tris& outside, const std::vector<T
     a << all, h;
     all = a;
   }
-  const std::string bad = check_region(m, all, P);
+  const std::string bad = check_region(m, all, P, outside.rows());
   if (!bad.empty()) throw AlgorithmError("gmsh result does not conform to the boundary: " + bad);
   return m;
+}
+
+RegionMesh fill_region_with_fallback(const Points& P, const Tris& outside, const std::vector<Tris>& holes,
+                                     const FillOptions& options, std::string& note) {
+  auto name = [](int a) { return std::string(a == 10 ? "hxt" : a == 1 ? "delaunay" : "algorithm " + std::to_string(a)); };
+  std::vector<std::pair<std::string, FillOptions>> tries{{"gmsh " + name(options.algorithm), options}};
+  // The fallbacks drop the user's extra Gmsh options (they may be what failed).
+  FillOptions other = options;
+  other.set.clear();
+  other.algorithm = options.algorithm == 10 ? 1 : 10;
+  tries.push_back({"gmsh " + name(other.algorithm), other});
+  FillOptions plain = other;
+  plain.algorithm = 1, plain.optimize = false; // Gmsh's own optimiser can break a recovered boundary
+  tries.push_back({"gmsh delaunay without Gmsh's optimiser", plain});
+  FillOptions frontal = other;
+  frontal.algorithm = 4, frontal.optimize = false;
+  tries.push_back({"gmsh frontal", frontal});
+  std::string failed;
+  for (const auto& [label, fo] : tries) {
+    try {
+      RegionMesh m = fill_region(P, outside, holes, fo);
+      note = failed.empty() ? "" : failed + "; then " + label + " succeeded";
+      return m;
+    } catch (const AlgorithmError& e) {
+      failed += (failed.empty() ? "" : "; ") + label + " failed: " + e.what();
+    }
+  }
+  throw AlgorithmError("every tetrahedraliser failed on this boundary: " + failed);
 }
 
 } // namespace ecgtwin

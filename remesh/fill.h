@@ -38,7 +38,18 @@ RegionMesh fill_region(const Points& P, const Tris& outside, const std::vector<T
 /// is shared by two tets or is one of `boundary` (exactly once, as an unordered triple),
 /// every boundary triangle is used, and points [0, n_fixed) equal `fixed` bit for bit.
 /// Returns "" if all hold, else a one-line description of the first failure.
-std::string check_region(const RegionMesh& m, const Tris& boundary, const Points& fixed);
+/// A failing face is named with its ids, its centroid (mm) and, when `n_outside` >= 0 (the
+/// first n_outside rows of `boundary` are the outer boundary, the rest the heart surface),
+/// the surface it belongs to.
+std::string check_region(const RegionMesh& m, const Tris& boundary, const Points& fixed, long n_outside = -1);
+
+/// fill_region, falling back when Gmsh fails or its result does not conform: the requested
+/// algorithm, then (without the extra options `set`) the other of Delaunay/HXT, Delaunay
+/// without Gmsh's optimiser, Frontal. `note`
+/// lists the failed attempts ("" if the first succeeded). Throws AlgorithmError listing
+/// every attempt and its reason (each names the face and where) if all fail.
+RegionMesh fill_region_with_fallback(const Points& P, const Tris& outside, const std::vector<Tris>& holes,
+                                     const FillOptions& options, std::string& note);
 
 /// Canonical order: points [n_fixed, #V) sorted lexicographically by coordinates, each
 /// tet rotated (keeping orientation) to start with its smallest id, tets sorted.

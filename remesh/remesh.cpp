@@ -151,7 +151,9 @@ RegionMesh mesh_halo(const HaloDir& halo, const TetMesh& heart, const RemeshOpti
     if (o.initial == InitialMesh::morph) throw AlgorithmError("remesh: " + fallback + "; nothing written");
     t = std::chrono::steady_clock::now();
   }
-  RegionMesh g = fill_region(f.P, f.SF, {f.HF}, o.fill);
+  std::string fill_note;
+  RegionMesh g = fill_region_with_fallback(f.P, f.SF, {f.HF}, o.fill, fill_note);
+  if (!fill_note.empty()) fallback += (fallback.empty() ? "" : "; ") + fill_note;
   r.seconds_gmsh = since(t);
   r.gmsh_tets = g.T.rows();
   r.gmsh = summarize_quality(tet_quality(g.V, g.T));

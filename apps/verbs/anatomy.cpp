@@ -16,6 +16,7 @@ void verb_anatomy(CLI::App& app) {
   auto skin = std::make_shared<double>(-1.0);         // < 0: the preset's
   auto boundary_size = std::make_shared<double>(-1.0);
   auto fat_prisms = std::make_shared<bool>(false);
+  auto fit = std::make_shared<anatomy::AnatomyOptions>(); // torso fit flags only
   auto* sub = app.add_subcommand(
       "anatomy", "Generate the sample heart-torso model (tissues, fibres, stimuli, electrode targets)");
   sub->add_option("--preset", *preset, "tiny (<= 30k tets), small (demo), paper (heart edge ~1.2 mm)")
@@ -28,11 +29,14 @@ void verb_anatomy(CLI::App& app) {
   sub->add_flag("--fat-prisms", *fat_prisms, "With --skin-thickness: the fat as a second prism layer instead of a Mesh_3 subdomain");
   sub->add_option("--boundary-size", *boundary_size, "With a skin layer: size bound (mm) near the layers' base surface; 0 = none (default: the preset's)")
       ->check(CLI::NonNegativeNumber);
+  sub->add_flag("!--no-torso-fit", fit->fit_torso, "With --heart-surface: keep the adult default torso (refuse a heart that does not fit) instead of scaling the torso to the heart");
+  sub->add_option("--heart-margin", fit->heart_margin, "With --heart-surface: mm every heart vertex keeps from bone, fat and skin when the torso is fitted")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   add_output(sub, *c, "Output mesh (.vtu); sidecars <prefix>.json, <prefix>_stimuli.json, <prefix>_landmarks.json");
   add_seed(sub, *c);
   add_threads(sub, *c);
   add_quiet(sub, *c);
-  sub->callback([c, preset, scale, heart_surface, skin, boundary_size, fat_prisms] {
+  sub->callback([c, preset, scale, heart_surface, skin, boundary_size, fat_prisms, fit] {
     const auto limit = apply_threads(*c);
     anatomy::AnatomyOptions o;
     o.preset = anatomy::preset_by_name(*preset);
@@ -47,6 +51,8 @@ void verb_anatomy(CLI::App& app) {
                        std::to_string(o.dims.skin + o.dims.fat) + " mm)");
     o.seed = c->seed;
     o.heart_surface = *heart_surface;
+    o.fit_torso = fit->fit_torso;
+    o.heart_margin = fit->heart_margin;
     o.progress = [c](const std::string& s) { log(*c, "anatomy", s); };
     const auto t0 = std::chrono::steady_clock::now();
     const anatomy::Anatomy a = anatomy::generate_anatomy(o);

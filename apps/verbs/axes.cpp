@@ -24,6 +24,9 @@ void verb_axes(CLI::App& app) {
   sub->add_option("--min-eigen-gap", opt->min_eigen_gap, "Refuse when (l1 - l2)/l1 is below this")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  sub->add_option("--long-axis", opt->long_axis, "Long-axis rule: auto, or one candidate (pca, base_normal, lv_cavity, apex_base)")
+      ->check(CLI::IsMember({"auto", "pca", "base_normal", "lv_cavity", "apex_base"}))
+      ->capture_default_str();
   add_json(sub, *c);
   add_quiet(sub, *c);
   add_threads(sub, *c);
@@ -37,8 +40,8 @@ void verb_axes(CLI::App& app) {
     write_axes(c->output, a);
     char line[256];
     std::snprintf(line, sizeof line,
-                  "AB (%.4f, %.4f, %.4f), origin (%.2f, %.2f, %.2f) mm, eigenvalues %.1f %.1f %.1f mm^2; wrote %s",
-                  a.ab.x(), a.ab.y(), a.ab.z(), a.origin.x(), a.origin.y(), a.origin.z(), a.eigenvalues[0],
+                  "AB (%.4f, %.4f, %.4f; %s), origin (%.2f, %.2f, %.2f) mm, eigenvalues %.1f %.1f %.1f mm^2; wrote %s",
+                  a.ab.x(), a.ab.y(), a.ab.z(), a.long_axis.c_str(), a.origin.x(), a.origin.y(), a.origin.z(), a.eigenvalues[0],
                   a.eigenvalues[1], a.eigenvalues[2], c->output.c_str());
     log(*c, "axes", line);
     if (c->json) std::cout << read_file(c->output);

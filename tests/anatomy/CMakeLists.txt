@@ -1,5 +1,5 @@
 # The sample anatomy (issue 3): generator, Laplace/fibre verification, sidecars, CLI.
-ecgtwin_add_gtest(anatomy_unit SOURCES anatomy_test.cpp transmural_test.cpp wall_islands_test.cpp skin_layer_test.cpp
+ecgtwin_add_gtest(anatomy_unit SOURCES anatomy_test.cpp transmural_test.cpp wall_islands_test.cpp skin_layer_test.cpp tissue_repair_test.cpp
   LIBS ecgtwin::anatomy)
 ecgtwin_add_python_test(NAME anatomy_deterministic SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/deterministic.py)
 ecgtwin_add_cli_test(NAME anatomy_unknown_preset ARGS anatomy --preset huge -o m.vtu EXIT 2
@@ -13,3 +13,6 @@ ecgtwin_add_cli_test(NAME anatomy_fat_prisms_needs_skin ARGS anatomy --preset mi
   EXIT 2 STDERR_REGEX "need --skin-thickness" ABSENT m.vtu m.json)
 # The report's reason when the anatomical variation did not run (ANATOMY=skip, refusals, a failed step).
 ecgtwin_add_python_test(NAME anatomy_report_reason SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/report_reason.py)
+# Any real heart at its own size (issue 21): geo1 and four test hearts generated from it
+# (make_test_hearts.py) through anatomy (torso fitted), info on every tissue submesh, axes.
+ecgtwin_add_python_test(NAME anatomy_test_hearts SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/test_hearts.py)

@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <random>
 
 using namespace ecgtwin;
 
@@ -152,4 +153,55 @@ TEST(Clearance, PrunedQueryEqualsBruteForce) {
     EXPECT_GT(best, 0.1);
     EXPECT_NEAR(got.distance, best, 1e-12) << "shift " << d.transpose();
   }
+}
+
+// Issue 25 item 4: `cohort --plan study` wrote clearance_mm null (an unset +inf and an
+// uninitialised closest point) for some variants. The query's sphere test pruned the very
+// vertex that set the bound (rounding), so no vertex was measured. A one-tet heart, whose
+// only sampled vertex is vertex 0, in random oblique frames: every query must be finite,
+// equal brute force, and name a closest point on the obstacle.
+TEST(Clearance, EveryVariantIsMeasuredInRandomFrames) {
+  const TagTable tt = default_tag_table();
+  std::mt19937 rng(25);
+  std::uniform_real_distribution<double> u(0, 1);
+  int finite = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(6.28 * u(rng), Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized())
+            .toRotationMatrix();
+    TetMesh box = box_model(true);
+    for (Eigen::Index t = 0; t < box.tag.size(); ++t)
+      if (box.tag[t] == 1) box.tag[t] = 12;
+    for (Eigen::Index v = 0; v < box.V.rows(); ++v) box.V.row(v) = (R * box.V.row(v).transpose()).transpose();
+    const SurfaceMesh obs = obstacle_surface(box, tt);
+    const ObstacleTree tree(obs, tt);
+    for (int shot = 0; shot < 8; ++shot) {
+      TetMesh heart;
+      heart.V.resize(4, 3);
+      const Eigen::Vector3d at(3 + 6 * u(rng), 3 + 6 * u(rng), 3 + 6 * u(rng));
+      for (int k = 0; k < 4; ++k) {
+        const Eigen::Vector3d x = at + 0.4 * Eigen::Vector3d(k == 1, k == 2, k == 3) * (0.5 + u(rng));
+        heart.V.row(k) = (R * x).transpose();
+      }
+      heart.T.resize(1, 4);
+      heart.T << 0, 1, 2, 3;
+      heart.tag = Eigen::VectorXi::Constant(1, 1);
+      const Tris F = heart_surface(heart, tt);
+      double best = 1e300;
+      for (int v = 0; v < 4; ++v)
+        for (Eigen::Index f = 0; f < obs.F.rows(); ++f) {
+          const Eigen::Vector3d p = heart.V.row(v).transpose();
+          const Eigen::Vector3d q = closest_on_triangle(p, obs.V.row(obs.F(f, 0)).transpose(),
+                                                        obs.V.row(obs.F(f, 1)).transpose(), obs.V.row(obs.F(f, 2)).transpose());
+          best = std::min(best, (p - q).norm());
+        }
+      const Clearance got = tree.query(heart.V, F);
+      ASSERT_TRUE(std::isfinite(got.distance)) << "trial " << trial << " shot " << shot;
+      ASSERT_TRUE(got.obstacle_point.allFinite());
+      EXPECT_NEAR(got.distance, best, 1e-9);
+      EXPECT_NEAR((got.obstacle_point - got.heart_point).norm(), got.distance, 1e-9);
+      finite += std::isfinite(got.distance);
+    }
+  }
+  EXPECT_EQ(finite, 480);
 }

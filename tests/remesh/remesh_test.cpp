@@ -409,3 +409,57 @@ TEST(Morph, ReferenceRoundTripsAndZeroDisplacementIsTheReference) {
   std::fclose(f);
   EXPECT_THROW(read_reference("morph_ref.bin"), FormatError);
 }
+
+namespace {
+// The region between two axis-aligned cube surfaces (boundary of make_block meshes): the
+// outer one [0, 10]^3 and the hole [3, 7]^3, in one point space.
+struct BoxRegion {
+  Points P;
+  Tris outside, hole;
+};
+BoxRegion box_region() {
+  BlockOptions a, b;
+  a.nx = a.ny = a.nz = 4, a.size = {10, 10, 10};
+  b.nx = b.ny = b.nz = 2, b.origin = {3, 3, 3}, b.size = {4, 4, 4};
+  const TetMesh ma = make_block(a), mb = make_block(b);
+  const Boundary ba = boundary_of(ma, {1}), bb = boundary_of(mb, {1});
+  BoxRegion r;
+  r.P.resize(ma.V.rows() + mb.V.rows(), 3);
+  r.P << ma.V, mb.V;
+  r.outside = ba.F;
+  r.hole = bb.F.array() + int(ma.V.rows());
+  return r;
+}
+} // namespace
+
+// Issue 21 item 4: a Gmsh failure on a valid boundary falls back (here the first attempt
+// fails on an unknown Gmsh option) and the result conforms; the note says what failed.
+TEST(Fill, FallsBackWhenGmshFails) {
+  const BoxRegion r = box_region();
+  FillOptions o;
+  o.seconds = 60;
+  o.set = {{"Mesh.NoSuchOption", 1}};
+  EXPECT_THROW(fill_region(r.P, r.outside, {r.hole}, o), AlgorithmError);
+  std::string note;
+  const RegionMesh m = fill_region_with_fallback(r.P, r.outside, {r.hole}, o, note);
+  Tris all(r.outside.rows() + r.hole.rows(), 3);
+  all << r.outside, r.hole;
+  EXPECT_EQ(check_region(m, all, r.P), "");
+  EXPECT_NE(note.find("gmsh delaunay failed"), std::string::npos) << note;
+  EXPECT_NE(note.find("succeeded"), std::string::npos) << note;
+}
+
+// A face that is not covered is named with its ids, where it is and which surface.
+TEST(Fill, NonConformingFaceIsNamedWithItsPlace) {
+  const BoxRegion r = box_region();
+  std::string note;
+  const RegionMesh m = fill_region_with_fallback(r.P, r.outside, {r.hole}, {}, note);
+  EXPECT_EQ(note, "");
+  // One more "heart surface" triangle that no tet has: it is the only failure.
+  Tris all(r.outside.rows() + r.hole.rows() + 1, 3);
+  all << r.outside, r.hole, Eigen::RowVector3i(0, r.hole(0, 0), r.hole(0, 1));
+  EXPECT_EQ(check_region(m, all.topRows(all.rows() - 1), r.P), "");
+  const std::string bad = check_region(m, all, r.P, r.outside.rows());
+  EXPECT_NE(bad.find("used by 0 tets"), std::string::npos) << bad;
+  EXPECT_NE(bad.find(" mm, heart surface)"), std::string::npos) << bad;
+}

@@ -1,0 +1,95 @@
+// The long axis of biventricular hearts cut at the base (tests/axes/biventricular_fixture.h),
+// in random frames: the known long axis is the base-plane normal of the generated shape.
+// Verification: AB within 5 degrees of it on every shape, including a heart broader than
+// long (whose first principal axis is its broad axis), and the RL check passes.
+#include "biventricular_fixture.h"
+
+#include "geometry/atomic_file.h"
+#include "geometry/axes.h"
+#include "geometry/errors.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+
+using namespace ecgtwin;
+
+namespace {
+
+double angle_deg(const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+  return std::atan2(u.cross(v).norm(), u.dot(v)) * 180.0 / M_PI;
+}
+
+Eigen::Matrix3d random_rotation(std::mt19937& rng) {
+  std::normal_distribution<double> g;
+  Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+  return q.normalized().toRotationMatrix();
+}
+
+const AxisCandidate& find(const CardiacAxes& a, const std::string& name) {
+  for (const auto& c : a.candidates)
+    if (c.name == name) return c;
+  throw std::runtime_error("no candidate " + name);
+}
+
+} // namespace
+
+TEST(LongAxis, EveryShapeInRandomFramesWithinFiveDegrees) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> shift(-80, 80);
+  std::printf("shape frame torso chosen | angle to the known long axis (deg): pca base_normal lv_cavity apex_base | AB\n");
+  for (const auto& shape : test::biventricular_shapes())
+    for (int frame = 0; frame < 3; ++frame) {
+      const Eigen::Matrix3d R = random_rotation(rng);
+      const Eigen::Vector3d base(shift(rng), shift(rng), shift(rng));
+      const bool torso = frame % 2 == 1;
+      const TetMesh m = test::make_biventricular_heart(shape, R, base, 3.5, torso);
+      const Eigen::Vector3d known = R.col(0);
+      CardiacAxes a;
+      ASSERT_NO_THROW(a = compute_axes(m, default_tag_table())) << shape.name << " frame " << frame;
+      std::printf("%-12s %d %d %-11s |", shape.name.c_str(), frame, int(torso), a.long_axis.c_str());
+      for (const char* n : {"pca", "base_normal", "lv_cavity", "apex_base"})
+        std::printf(" %6.2f", find(a, n).valid ? angle_deg(find(a, n).axis, known) : -1.0);
+      std::printf(" | %5.2f\n", angle_deg(a.ab, known));
+      EXPECT_LT(angle_deg(a.ab, known), 5.0) << shape.name << " frame " << frame << ": " << a.long_axis_rule;
+      // RL points from the LV towards the RV (+p of the shape), orthogonal to AB.
+      EXPECT_LT(angle_deg(a.rl, R.col(1)), 10.0) << shape.name;
+      EXPECT_TRUE(find(a, "base_normal").valid) << find(a, "base_normal").note;
+    }
+}
+
+TEST(LongAxis, BroadHeartIsNotItsFirstPrincipalAxis) {
+  // The geo1-like broad heart: pca is the broad (LV→RV) axis, so the rule must leave it.
+  const auto shapes = test::biventricular_shapes();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  const TetMesh m = test::make_biventricular_heart(shapes[1], R, {5, -7, 100}, 3.5, true);
+  const CardiacAxes a = compute_axes(m, default_tag_table());
+  EXPECT_GT(angle_deg(find(a, "pca").axis, R.col(0)), 30.0);
+  EXPECT_EQ(a.long_axis, "base_normal");
+  EXPECT_NE(a.long_axis_rule.find("broader than long"), std::string::npos) << a.long_axis_rule;
+  // Forcing the study's definition reproduces the issue: RL is then near AB, or AB is wrong.
+  AxesOptions forced;
+  forced.long_axis = "pca";
+  try {
+    const CardiacAxes b = compute_axes(m, default_tag_table(), forced);
+    EXPECT_GT(angle_deg(b.ab, R.col(0)), 30.0);
+  } catch (const AlgorithmError& e) {
+    EXPECT_NE(std::string(e.what()).find("RL axis is ill-defined"), std::string::npos) << e.what();
+  }
+  // axes.json carries every candidate and the angles between them.
+  write_axes("axes_broad.json", a);
+  const std::string text = read_file("axes_broad.json");
+  for (const char* key : {"\"long_axis\": \"base_normal\"", "\"long_axis_candidates\"", "\"candidate_angles_deg\"",
+                          "\"pca/base_normal\"", "\"apex_base\""})
+    EXPECT_NE(text.find(key), std::string::npos) << key;
+  EXPECT_EQ(read_axes("axes_broad.json").long_axis, "base_normal");
+}
+
+TEST(LongAxis, LongHeartKeepsTheStudyDefinition) {
+  const auto shapes = test::biventricular_shapes();
+  const TetMesh m = test::make_biventricular_heart(shapes[3], Eigen::Matrix3d::Identity(), {0, 0, 0}, 3.5, false);
+  const CardiacAxes a = compute_axes(m, default_tag_table());
+  EXPECT_EQ(a.long_axis, "pca") << a.long_axis_rule;
+  EXPECT_LT(angle_deg(a.ab, Eigen::Vector3d::UnitX()), 5.0);
+}

@@ -300,7 +300,7 @@ std::pair<std::string, std::string> choose_long_axis(const std::vector<AxisCandi
     return {"pca", "first principal axis (the study's definition): " + fmt(angle) + " degrees from the base normal (<= " +
                        fmt(o.max_pca_to_base_deg) + ")"};
   return {"base_normal", "base normal: the first principal axis is " + fmt(angle) + " degrees from it (> " +
-                             fmt(o.max_pca_to_base_deg) + ", the heart is broader than long)" +
+                             fmt(o.max_pca_to_base_deg) + (angle > 45 ? ", the heart is broader than long)" : ")") +
                              (pca.valid ? "" : "; " + pca.note)};
 }
 

@@ -24,8 +24,8 @@ struct AxesOptions {
   /// "base_normal", "lv_cavity", "apex_base".
   std::string long_axis = "auto";
   /// auto: the first principal axis is kept while it is within this angle (degrees) of
-  /// the base-plane normal. Default 20.
-  double max_pca_to_base_deg = 20.0;
+  /// the base-plane normal. Default 4 (the analytic sample heart: 1.6 deg on tiny).
+  double max_pca_to_base_deg = 4.0;
   TorsoFrame torso = TorsoFrame::model;
   /// Torso PCA: refused when two eigenvalues are closer than this relative gap. 0.02.
   double min_torso_gap = 0.02;

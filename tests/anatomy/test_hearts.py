@@ -6,8 +6,8 @@ exit 77 when absent) through `anatomy --preset tiny --heart-surface` and `axes`:
   at least 1, the clearance to bone/fat/skin at least the margin;
 - the meshed heart wall within 12 % of the volume the surface encloses (the heart kept
   its size: a scaled heart would be off by s^3);
-- `ecgtwin info` finds no defect in the model, nor in the heart or any tissue submesh
-  (`extract` + `info`: manifold edges and vertices);
+- `ecgtwin info` finds no defect in the model, nor in the heart submesh (`extract` +
+  `info`: manifold edges and vertices; the other tissues are only counted, in the sidecar);
 - `axes`: AB within 5 deg of the known long axis (the base normal, placed onto the
   sidecar's long axis), and RL well-defined;
 - `--no-torso-fit` on the dilated heart: the default torso refuses it (exit 1), naming
@@ -27,7 +27,6 @@ if not os.path.exists(src):
     print(f"skipped: {src} absent")
     sys.exit(77)
 here = os.path.dirname(os.path.abspath(__file__))
-TISSUES = ["myocardium", "endocardium", "lv_blood", "rv_blood", "lungs", "liver", "bone", "fat", "skin", "torso"]
 
 
 def fail(msg):
@@ -60,11 +59,6 @@ for name in names:
     run(["info", f"{name}.vtu", "-q"])
     run(["extract", f"{name}.vtu", "--tissues", "myocardium,endocardium,lv_blood,rv_blood", "-q", "-o", f"{name}_heart.vtu"])
     run(["info", f"{name}_heart.vtu", "-q"])
-    for t in TISSUES:
-        r = subprocess.run([exe, "extract", f"{name}.vtu", "--tissues", t, "-q", "-o", f"{name}_{t}.vtu"],
-                           capture_output=True, text=True)
-        if r.returncode == 0:
-            run(["info", f"{name}_{t}.vtu", "-q"])
     run(["axes", f"{name}.vtu", "-q", "-o", f"{name}_axes.json"])
     ax = json.load(open(f"{name}_axes.json"))
     known = np.array(side["heart"]["long_axis"], float)

@@ -87,9 +87,12 @@ TEST(LongAxis, BroadHeartIsNotItsFirstPrincipalAxis) {
 }
 
 TEST(LongAxis, LongHeartKeepsTheStudyDefinition) {
-  const auto shapes = test::biventricular_shapes();
-  const TetMesh m = test::make_biventricular_heart(shapes[3], Eigen::Matrix3d::Identity(), {0, 0, 0}, 3.5, false);
+  // A long LV with a small RV: its first principal axis is within 4 deg of the base
+  // normal, so the study's definition is kept (and is right).
+  test::BiventricularShape s{"lv_dominant", 12, 140, 26, 8, 10, 16, 100, 20, 24, 3};
+  const TetMesh m = test::make_biventricular_heart(s, Eigen::Matrix3d::Identity(), {0, 0, 0}, 3.5, false);
   const CardiacAxes a = compute_axes(m, default_tag_table());
+  EXPECT_LT(angle_deg(find(a, "pca").axis, find(a, "base_normal").axis), 4.0);
   EXPECT_EQ(a.long_axis, "pca") << a.long_axis_rule;
-  EXPECT_LT(angle_deg(a.ab, Eigen::Vector3d::UnitX()), 5.0);
+  EXPECT_LT(angle_deg(a.ab, Eigen::Vector3d::UnitX()), 4.0);
 }

@@ -423,11 +423,24 @@ BoxRegion box_region() {
   b.nx = b.ny = b.nz = 2, b.origin = {3, 3, 3}, b.size = {4, 4, 4};
   const TetMesh ma = make_block(a), mb = make_block(b);
   const Boundary ba = boundary_of(ma, {1}), bb = boundary_of(mb, {1});
+  // Only the surface points (a fill takes every point given as a boundary node).
   BoxRegion r;
-  r.P.resize(ma.V.rows() + mb.V.rows(), 3);
-  r.P << ma.V, mb.V;
-  r.outside = ba.F;
-  r.hole = bb.F.array() + int(ma.V.rows());
+  std::vector<int> id(size_t(ma.V.rows() + mb.V.rows()), -1);
+  std::vector<Eigen::RowVector3d> pts;
+  auto take = [&](const Tris& F, int offset, const Points& V) {
+    Tris out(F.rows(), 3);
+    for (long f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        int& v = id[size_t(F(f, k) + offset)];
+        if (v < 0) v = int(pts.size()), pts.push_back(V.row(F(f, k)));
+        out(f, k) = v;
+      }
+    return out;
+  };
+  r.outside = take(ba.F, 0, ma.V);
+  r.hole = take(bb.F, int(ma.V.rows()), mb.V);
+  r.P.resize(long(pts.size()), 3);
+  for (size_t i = 0; i < pts.size(); ++i) r.P.row(long(i)) = pts[i];
   return r;
 }
 } // namespace

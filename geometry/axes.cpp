@@ -166,6 +166,42 @@ struct Openings {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
 };
 
+// One opening face: area, centroid and ∫ x xᵀ dA about the reference point.
+struct OpeningFace {
+  double area;
+  Eigen::Vector3d centroid;
+  Eigen::Matrix3d second;
+};
+
+Openings moments_of_faces(const std::vector<OpeningFace>& faces, const std::vector<char>& keep, const Eigen::Vector3d& ref) {
+  Openings o;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (size_t i = 0; i < faces.size(); ++i)
+    if (keep[i]) o.area += faces[i].area, first += faces[i].area * faces[i].centroid, second += faces[i].second;
+  if (!(o.area > 0)) return o;
+  const Eigen::Vector3d c = first / o.area;
+  o.centre = c + ref;
+  o.covariance = second / o.area - c * c.transpose();
+  return o;
+}
+
+// The openings' plane with outliers dropped: where a thin real wall is thinner than a tet,
+// a blood pool can touch the tissue outside away from the base; such faces lie far from
+// the plane of the base cut. Three rounds: fit, keep faces within max(3 mm, 2.5 rms).
+Openings fit_openings(const std::vector<OpeningFace>& faces, const Eigen::Vector3d& ref) {
+  std::vector<char> keep(faces.size(), 1);
+  Openings o = moments_of_faces(faces, keep, ref);
+  for (int round = 0; round < 3 && o.area > 0; ++round) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(o.covariance);
+    const Eigen::Vector3d n = es.eigenvectors().col(0);
+    const double limit = std::max(3.0, 2.5 * std::sqrt(std::max(0.0, es.eigenvalues()[0])));
+    for (size_t i = 0; i < faces.size(); ++i) keep[i] = std::abs((faces[i].centroid + ref - o.centre).dot(n)) <= limit;
+    o = moments_of_faces(faces, keep, ref);
+  }
+  return o;
+}
+
 Openings find_openings(const TetMesh& m, const std::vector<char>& heart_in, const std::vector<char>& pool_in) {
   static const int face_of[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
   std::vector<std::array<int, 4>> faces; // three sorted node ids, then the tet
@@ -178,11 +214,9 @@ Openings find_openings(const TetMesh& m, const std::vector<char>& heart_in, cons
     }
   }
   std::sort(faces.begin(), faces.end());
-  Openings o;
-  if (faces.empty()) return o;
+  if (faces.empty()) return {};
   const Eigen::Vector3d ref = m.V.row(faces[0][0]);
-  Eigen::Vector3d first = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  std::vector<OpeningFace> open;
   for (size_t i = 0; i < faces.size();) {
     size_t j = i + 1;
     while (j < faces.size() && std::equal(faces[i].begin(), faces[i].begin() + 3, faces[j].begin())) ++j;
@@ -193,17 +227,11 @@ Openings find_openings(const TetMesh& m, const std::vector<char>& heart_in, cons
       const Eigen::Vector3d sum = v[0] + v[1] + v[2];
       Eigen::Matrix3d outer = sum * sum.transpose();
       for (const auto& x : v) outer += x * x.transpose();
-      o.area += area;
-      first += area / 3.0 * sum;
-      second += area / 12.0 * outer; // exact ∫ x xᵀ over a triangle
+      open.push_back({area, sum / 3.0, area / 12.0 * outer}); // exact ∫ x xᵀ over a triangle
     }
     i = j;
   }
-  if (!(o.area > 0)) return o;
-  const Eigen::Vector3d c = first / o.area;
-  o.centre = c + ref;
-  o.covariance = second / o.area - c * c.transpose();
-  return o;
+  return fit_openings(open, ref);
 }
 
 // First principal axis of a covariance; valid when the two largest eigenvalues differ by

@@ -7,6 +7,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
+#include <map>
+#include <numeric>
 #include <tuple>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -186,11 +188,38 @@ Openings moments_of_faces(const std::vector<OpeningFace>& faces, const std::vect
   return o;
 }
 
+// The patches of opening faces (connected through shared edges) with at least a tenth of
+// the largest one's area: the valve openings / base cut, not the small contacts of a blood
+// pool with the outside through a wall thinner than a tet.
+std::vector<char> large_patches(const std::vector<OpeningFace>& faces, const std::vector<std::array<int, 3>>& ids) {
+  std::vector<size_t> parent(faces.size());
+  std::iota(parent.begin(), parent.end(), size_t(0));
+  auto root = [&](size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::vector<std::array<size_t, 3>> edges; // sorted node pair, face
+  for (size_t f = 0; f < ids.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = ids[f][size_t(k)], b = ids[f][size_t((k + 1) % 3)];
+      edges.push_back({size_t(std::min(a, b)), size_t(std::max(a, b)), f});
+    }
+  std::sort(edges.begin(), edges.end());
+  for (size_t e = 1; e < edges.size(); ++e)
+    if (edges[e][0] == edges[e - 1][0] && edges[e][1] == edges[e - 1][1]) parent[root(edges[e][2])] = root(edges[e - 1][2]);
+  std::map<size_t, double> area;
+  for (size_t f = 0; f < faces.size(); ++f) area[root(f)] += faces[f].area;
+  double largest = 0;
+  for (const auto& [r, a] : area) largest = std::max(largest, a);
+  std::vector<char> keep(faces.size());
+  for (size_t f = 0; f < faces.size(); ++f) keep[f] = area[root(f)] >= 0.1 * largest;
+  return keep;
+}
+
 // The openings' plane with outliers dropped: where a thin real wall is thinner than a tet,
 // a blood pool can touch the tissue outside away from the base; such faces lie far from
 // the plane of the base cut. Three rounds: fit, keep faces within max(3 mm, 2.5 rms).
-Openings fit_openings(const std::vector<OpeningFace>& faces, const Eigen::Vector3d& ref) {
-  std::vector<char> keep(faces.size(), 1);
+Openings fit_openings(const std::vector<OpeningFace>& faces, std::vector<char> keep, const Eigen::Vector3d& ref) {
   Openings o = moments_of_faces(faces, keep, ref);
   for (int round = 0; round < 3 && o.area > 0; ++round) {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(o.covariance);
@@ -217,6 +246,7 @@ Openings find_openings(const TetMesh& m, const std::vector<char>& heart_in, cons
   if (faces.empty()) return {};
   const Eigen::Vector3d ref = m.V.row(faces[0][0]);
   std::vector<OpeningFace> open;
+  std::vector<std::array<int, 3>> open_ids;
   for (size_t i = 0; i < faces.size();) {
     size_t j = i + 1;
     while (j < faces.size() && std::equal(faces[i].begin(), faces[i].begin() + 3, faces[j].begin())) ++j;
@@ -228,10 +258,11 @@ Openings find_openings(const TetMesh& m, const std::vector<char>& heart_in, cons
       Eigen::Matrix3d outer = sum * sum.transpose();
       for (const auto& x : v) outer += x * x.transpose();
       open.push_back({area, sum / 3.0, area / 12.0 * outer}); // exact ∫ x xᵀ over a triangle
+      open_ids.push_back({faces[i][0], faces[i][1], faces[i][2]});
     }
     i = j;
   }
-  return fit_openings(open, ref);
+  return fit_openings(open, large_patches(open, open_ids), ref);
 }
 
 // First principal axis of a covariance; valid when the two largest eigenvalues differ by

@@ -15,3 +15,8 @@ set_source_files_properties(linear_solver.cpp PROPERTIES COMPILE_OPTIONS "${hypr
 # The Eikonal rounds take millions of square roots of non-negative numbers: without errno
 # (which no code here reads) they are one instruction each, with the same results.
 set_source_files_properties(eikonal.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+# NLopt (Debian libnlopt-cxx-dev): the bounded derivative-free optimiser of calibration.cpp.
+# Found by header and library: its CMake package of the C++ build shares the C one's name.
+find_path(NLOPT_INCLUDE_DIR nlopt.hpp REQUIRED)
+find_library(NLOPT_CXX_LIBRARY nlopt_cxx REQUIRED)
+target_link_libraries(ecgtwin_forward PRIVATE ${NLOPT_CXX_LIBRARY})

@@ -84,7 +84,7 @@ LeadExtremum parse_lead_extremum(const std::string& spec) {
 
 BodySurfacePotentials body_surface_potentials(const TetMesh& model, const TagTable& tags, const LeadWeights& lw,
                                               const Eigen::VectorXd& activation, const ApTemplate& ap,
-                                              const BspmOptions& o) {
+                                              const BspmOptions& o, const ApdCoordinates& coords) {
   if (mesh_hash(model) != lw.mesh_hash)
     throw AlgorithmError("bspm: the model is not the mesh of the lead weights (hash mismatch)");
   if (o.reference != "wct" && o.reference != "mean" && o.reference != "ground")
@@ -108,7 +108,7 @@ BodySurfacePotentials body_surface_potentials(const TetMesh& model, const TagTab
     if (!std::isfinite(T[h])) throw AlgorithmError("bspm: heart node " + std::to_string(node) + " has no activation time");
   }
   const double tmin = H ? T.minCoeff() : 0, tmax = H ? T.maxCoeff() : 0;
-  for (Eigen::Index h = 0; h < H; ++h) apd[h] = ap.apd(T[h], tmin);
+  apd = node_apds(ap, T, coords, lw.heart_nodes);
 
   // The instants.
   std::set<std::string> names;
@@ -128,7 +128,7 @@ BodySurfacePotentials body_surface_potentials(const TetMesh& model, const TagTab
     EcgOptions eo;
     eo.duration_ms = o.ecg_duration_ms;
     eo.dt_ms = o.ecg_dt_ms;
-    out.ecg = simulate_ecg(lw, activation, ap, eo);
+    out.ecg = simulate_ecg(lw, activation, ap, eo, coords);
     for (const auto& x : o.extrema) add(find_extremum(out.ecg, x, tmin, tmax));
   }
   std::vector<double> times;

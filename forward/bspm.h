@@ -64,7 +64,8 @@ struct BodySurfacePotentials {
 /// UsageError if no instant is asked or an instant is negative.
 BodySurfacePotentials body_surface_potentials(const TetMesh& model, const TagTable& tags,
                                               const LeadWeights& lw, const Eigen::VectorXd& activation,
-                                              const ApTemplate& ap, const BspmOptions& options);
+                                              const ApTemplate& ap, const BspmOptions& options,
+                                              const ApdCoordinates& coords = {});
 
 /// Writes the skin with its maps to `vtp_path` (VTP, point data "parent_id" = model node
 /// id and one array per instant, mV), the sidecar JSON beside it (same stem, ".json":

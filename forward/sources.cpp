@@ -17,23 +17,21 @@
 
 namespace ecgtwin {
 
-Eigen::MatrixXf transmembrane_sources(const Eigen::VectorXd& act, const ApTemplate& ap, SourceTimes& times) {
+Eigen::MatrixXf transmembrane_sources(const Eigen::VectorXd& act, const ApTemplate& ap, SourceTimes& times,
+                                      const ApdCoordinates& coords) {
   if (!(times.step > 0)) throw UsageError("sources: the time step must be positive");
-  double tmin = std::numeric_limits<double>::infinity(), tend = -tmin;
+  std::vector<int> active;
   for (long i = 0; i < act.size(); ++i)
-    if (std::isfinite(act[i])) tmin = std::min(tmin, act[i]);
-  if (!std::isfinite(tmin)) throw UsageError("sources: no node has an activation time");
+    if (std::isfinite(act[i])) active.push_back(int(i));
+  if (active.empty()) throw UsageError("sources: no node has an activation time");
+  Eigen::VectorXd T(Eigen::Index(active.size()));
+  for (size_t a = 0; a < active.size(); ++a) T[Eigen::Index(a)] = act[active[a]];
+  const Eigen::VectorXd apd_active = node_apds(ap, T, coords, active);
   std::vector<double> apd(act.size(), 0);
-  for (long i = 0; i < act.size(); ++i) {
-    if (!std::isfinite(act[i])) continue;
-    apd[i] = ap.apd(act[i], tmin);
-    if (!(apd[i] > 0)) {
-      std::ostringstream m;
-      m << "sources: node " << i << " (activated at " << act[i] << " ms) gets APD " << apd[i]
-        << " ms <= 0; raise apd0 or lower k in ap.json";
-      throw AlgorithmError(m.str());
-    }
-    tend = std::max(tend, act[i] + apd[i]);
+  double tend = -std::numeric_limits<double>::infinity();
+  for (size_t a = 0; a < active.size(); ++a) {
+    apd[size_t(active[a])] = apd_active[Eigen::Index(a)];
+    tend = std::max(tend, T[Eigen::Index(a)] + apd_active[Eigen::Index(a)]);
   }
   if (times.count <= 0) times.count = long(std::ceil((tend + 5 * ap.tau_rep - times.start) / times.step)) + 1;
   Eigen::MatrixXf vm(times.count, act.size());

@@ -15,11 +15,13 @@ struct SourceTimes {
 };
 
 /// #samples by #V matrix of V_m (mV), row s at time start + s·step. Nodes with NaN
-/// activation (passive) stay at rest. Throws AlgorithmError naming the node if an APD
-/// comes out ≤ 0 (APD₀ too short for the activation spread at this k); UsageError on a
+/// activation (passive) stay at rest. `coords` (per node) feed the APD gradients
+/// (node_apds). Throws AlgorithmError naming the node if an APD
+/// comes out ≤ 0 (APD₀ too short for the activation spread at this k) or a gradient lacks its
+/// coordinate; UsageError on a
 /// non-positive step or no activated node.
 Eigen::MatrixXf transmembrane_sources(const Eigen::VectorXd& activation, const ApTemplate& ap,
-                                      SourceTimes& times);
+                                      SourceTimes& times, const ApdCoordinates& coords = {});
 
 /// Writes an openCARP .igb (1024-byte text header: x = nodes, t = samples, float,
 /// little endian, org_t, dim_t, inc_t, units ms / mV; then the samples row by row).

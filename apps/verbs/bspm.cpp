@@ -44,9 +44,10 @@ void verb_bspm(CLI::App& app) {
     if (o->series.empty()) o->bspm.series_dt_ms = 0;
     const LeadWeights lw = read_lead_weights(o->weights);
     const ApTemplate ap = o->ap.empty() ? ApTemplate{} : read_ap_template(o->ap);
-    const Eigen::VectorXd T = read_model_activation(o->activation, o->map, lw);
+    ApdCoordinates coords; // transmural and apico-basal coordinates for the APD gradients
+    const Eigen::VectorXd T = read_model_activation(o->activation, o->map, lw, &coords);
     const TetMesh model = read_mesh(o->model);
-    const BodySurfacePotentials b = body_surface_potentials(model, tags, lw, T, ap, o->bspm);
+    const BodySurfacePotentials b = body_surface_potentials(model, tags, lw, T, ap, o->bspm, coords);
     write_body_surface_potentials(c->output, o->series, b, lw, o->bspm);
     for (const auto& in : b.instants)
       log(*c, "bspm", in.name + " at " + std::to_string(in.time_ms) + " ms: " +

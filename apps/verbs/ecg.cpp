@@ -26,8 +26,9 @@ void verb_ecg(CLI::App& app) {
     const auto limit = apply_threads(*c);
     const LeadWeights lw = read_lead_weights(o->weights);
     const ApTemplate ap = o->ap.empty() ? ApTemplate{} : read_ap_template(o->ap);
-    const Eigen::VectorXd T = read_model_activation(o->activation, o->map, lw);
-    const analysis::Ecg e = simulate_ecg(lw, T, ap, o->ecg);
+    ApdCoordinates coords; // transmural and apico-basal coordinates for the APD gradients
+    const Eigen::VectorXd T = read_model_activation(o->activation, o->map, lw, &coords);
+    const analysis::Ecg e = simulate_ecg(lw, T, ap, o->ecg, coords);
     write_atomically(c->output, [&](std::ostream& os) { analysis::write_ecg_csv(os, e); });
     log(*c, "ecg", "wrote " + c->output + " (" + std::to_string(e.samples()) + " samples)");
   });

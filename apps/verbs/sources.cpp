@@ -1,6 +1,7 @@
 // ecgtwin sources: transmembrane potential V_m(x, t) from activation times and the AP
 // template (ap.json), as an openCARP .igb time series (docs/forward_eikonal.md).
 #include "common.h"
+#include "forward/ecg_simulation.h"
 #include "forward/eikonal_dat.h"
 #include "forward/sources.h"
 #include "geometry/atomic_file.h"
@@ -34,6 +35,7 @@ void verb_sources(CLI::App& app) {
     if (extension_of(c->output) != "igb") throw UsageError(c->output + ": the output must be an .igb file");
     const ApTemplate ap = ap_path->empty() ? ApTemplate{} : read_ap_template(*ap_path);
     Eigen::VectorXd act;
+    ApdCoordinates coords; // from the activation mesh; a .dat has none (the gradients must be 0)
     if (extension_of(*act_path) == "dat") {
       act = read_dat(*act_path);
     } else {
@@ -42,6 +44,7 @@ void verb_sources(CLI::App& app) {
       if (it == m.point_data.end() || it->second.cols() != 1)
         throw FormatError(*act_path, "no point data 'activation' (1 component); run `ecgtwin eikonal` first");
       act = it->second.col(0);
+      coords = apd_coordinates(m, act);
     }
     if (!heart->empty()) {
       const TetMesh h = read_mesh(*heart);
@@ -50,7 +53,7 @@ void verb_sources(CLI::App& app) {
                                          std::to_string(h.V.rows()) + " nodes (prescribed activation needs the same mesh connectivity)");
     }
     SourceTimes t = *times;
-    const Eigen::MatrixXf vm = transmembrane_sources(act, ap, t);
+    const Eigen::MatrixXf vm = transmembrane_sources(act, ap, t, coords);
     write_igb(c->output, vm, t);
     std::ostringstream m;
     m << "wrote " << c->output << ": " << vm.cols() << " nodes, " << t.count << " samples from " << t.start

@@ -13,6 +13,14 @@ using namespace ecgtwin;
 
 namespace {
 
+// The AP template without the transmural and apico-basal gradients (the ball has no
+// ventricular coordinates).
+ApTemplate flat_ap() {
+  ApTemplate ap;
+  ap.transmural_ms = ap.apicobasal_ms = 0;
+  return ap;
+}
+
 TetMesh heart_in_ball() { return test::heart_in_ball(22, Eigen::RowVector3d(1, 1, 0.5), 25); }
 
 std::vector<ElectrodeSite> nine_sites() {
@@ -50,11 +58,11 @@ TEST(Bspm, GroundReferenceEqualsLeadWeights) {
   BspmOptions o;
   o.reference = "ground";
   o.times_ms = {30, 60, 260};
-  const BodySurfacePotentials b = body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, ApTemplate{}, o);
+  const BodySurfacePotentials b = body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, flat_ap(), o);
   ASSERT_EQ(b.maps.rows(), 3);
   ASSERT_EQ(b.maps.cols(), b.skin.V.rows());
   EXPECT_NEAR(b.skin.V.rowwise().norm().minCoeff(), 50.0, 1e-9); // the skin is the ball's sphere
-  const ApTemplate ap;
+  const ApTemplate ap = flat_ap();
   const double tmin = f.act.array().isNaN().select(1e30, f.act.array()).minCoeff();
   for (Eigen::Index i = 0; i < 3; ++i) {
     Eigen::VectorXd vm(f.lw.heart_nodes.size());
@@ -79,10 +87,10 @@ TEST(Bspm, ExtremaAndWctMatchTheTwelveLeads) {
   o.extrema = {parse_lead_extremum("II:max"), parse_lead_extremum("V4:min"), parse_lead_extremum("aVR:min:0-600")};
   o.series_dt_ms = 5;
   o.ecg_duration_ms = 400;
-  const BodySurfacePotentials b = body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, ApTemplate{}, o);
+  const BodySurfacePotentials b = body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, flat_ap(), o);
   EcgOptions eo;
   eo.duration_ms = 400;
-  const analysis::Ecg ecg = simulate_ecg(f.lw, f.act, ApTemplate{}, eo);
+  const analysis::Ecg ecg = simulate_ecg(f.lw, f.act, flat_ap(), eo);
   ASSERT_EQ(b.instants.size(), 3u);
   EXPECT_EQ(b.instants[0].name, "phi_II_max");
   const double tmax = f.act.array().isNaN().select(-1e30, f.act.array()).maxCoeff();
@@ -111,18 +119,18 @@ TEST(Bspm, ExtremaAndWctMatchTheTwelveLeads) {
 TEST(Bspm, Refusals) {
   Fixture f;
   BspmOptions o;
-  EXPECT_THROW(body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, ApTemplate{}, o), UsageError);
+  EXPECT_THROW(body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, flat_ap(), o), UsageError);
   o.times_ms = {10};
   TetMesh moved = f.m;
   moved.V(0, 0) += 1e-3;
   try {
-    body_surface_potentials(moved, default_tag_table(), f.lw, f.act, ApTemplate{}, o);
+    body_surface_potentials(moved, default_tag_table(), f.lw, f.act, flat_ap(), o);
     FAIL() << "no error";
   } catch (const AlgorithmError& e) {
     EXPECT_NE(std::string(e.what()).find("hash mismatch"), std::string::npos) << e.what();
   }
   o.extrema = {parse_lead_extremum("V7:max")};
-  EXPECT_THROW(body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, ApTemplate{}, o), AlgorithmError);
+  EXPECT_THROW(body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, flat_ap(), o), AlgorithmError);
   EXPECT_THROW(parse_lead_extremum("II"), UsageError);
   EXPECT_THROW(parse_lead_extremum("II:peak"), UsageError);
   EXPECT_THROW(parse_lead_extremum("II:max:80-20"), UsageError);

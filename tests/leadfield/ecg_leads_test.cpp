@@ -57,13 +57,19 @@ TEST(SimulateEcg, BlockedProductEqualsPerInstantLoop) {
   lw.W = RowMatrix::Random(9, H);
   Eigen::VectorXd act = Eigen::VectorXd::Constant(2 * H + 1, NAN);
   for (int h = 0; h < H; ++h) act[2 * h + 1] = 3.0 + 70.0 * double((h * 7919) % H) / H;
-  const ApTemplate ap;
+  const ApTemplate ap; // with the transmural and apico-basal gradients, on random coordinates
+  ApdCoordinates coords;
+  coords.transmural = (Eigen::VectorXd::Random(2 * H + 1).array() + 1) / 2;
+  coords.apicobasal = (Eigen::VectorXd::Random(2 * H + 1).array() + 1) / 2;
   EcgOptions o;
   o.duration_ms = 450;
   o.dt_ms = 0.5;
-  const analysis::Ecg e = simulate_ecg(lw, act, ap, o);
+  const analysis::Ecg e = simulate_ecg(lw, act, ap, o, coords);
   const VmAt vm = [&](double t, Eigen::VectorXd& v) {
-    for (int h = 0; h < H; ++h) v[h] = ap.value(t - act[2 * h + 1], ap.apd(act[2 * h + 1], 3.0));
+    for (int h = 0; h < H; ++h) {
+      const int i = 2 * h + 1;
+      v[h] = ap.value(t - act[i], ap.apd(act[i], 3.0, coords.transmural[i], coords.apicobasal[i]));
+    }
   };
   const analysis::Ecg ref = twelve_leads(lw.electrodes, electrode_potentials(lw.W, vm, 450, 0.5), 0.5);
   ASSERT_EQ(e.mv.rows(), 901);

@@ -1,0 +1,200 @@
+// Calibration of activation and repolarisation to a beat (calibration.h).
+#include "forward/calibration.h"
+
+#include "forward/eikonal_activation.h"
+#include "geometry/errors.h"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ecgtwin {
+namespace {
+
+double unit(double v, double lo, double hi) { return std::min(1.0, std::max(0.0, (v - lo) / (hi - lo))); }
+
+const Velocities& tissue(const CvTable& cv, const std::string& name) {
+  const auto it = cv.tissues.find(name);
+  if (it == cv.tissues.end()) throw UsageError("calibrate: the cv table has no tissue '" + name + "'");
+  return it->second;
+}
+
+/// The activation parameters from the unit vector u (every entry in [0, 1]): onsets of
+/// sites 1.. in [0, onset_max]; with move_sites, each centre within ± site_box of the
+/// start's (the site becomes a ball); the three myocardial velocities and one factor on
+/// the endocardial ones, each in [start / f, start · f] on a log scale (u = ½: the start).
+CalibrationParameters decode_activation(const std::vector<double>& u, const CalibrationParameters& start,
+                                        const CalibrationOptions& o) {
+  CalibrationParameters p = start;
+  size_t i = 0;
+  for (size_t s = 1; s < p.sites.size(); ++s) p.sites[s].onset_ms = u[i++] * o.onset_max_ms;
+  if (o.move_sites)
+    for (auto& site : p.sites) {
+      for (int a = 0; a < 3; ++a) site.centre[a] += (2 * u[i++] - 1) * o.site_box_mm;
+      site.ball = true, site.nodes.clear();
+    }
+  auto scale = [&](double x) { return std::pow(o.cv_factor, 2 * x - 1); };
+  Velocities& myo = p.cv.tissues["myocardium"];
+  myo.fibre *= scale(u[i++]), myo.sheet *= scale(u[i++]), myo.normal *= scale(u[i++]);
+  Velocities& endo = p.cv.tissues["endocardium"];
+  const double f = scale(u[i++]);
+  endo.fibre *= f, endo.sheet *= f, endo.normal *= f;
+  return p;
+}
+
+std::vector<double> start_activation(const CalibrationParameters& start, const CalibrationOptions& o) {
+  std::vector<double> u;
+  for (size_t s = 1; s < start.sites.size(); ++s) u.push_back(unit(start.sites[s].onset_ms, 0, o.onset_max_ms));
+  if (o.move_sites) u.resize(u.size() + 3 * start.sites.size(), 0.5);
+  u.resize(u.size() + 4, 0.5);
+  return u;
+}
+
+/// The repolarisation parameters: bounds of docs/calibration.md (APD₀ 150–420 ms, k 0–1.5,
+/// transmural −30–60 ms, apico-basal −40–60 ms, τ_rep 6–30 ms).
+struct ApBound {
+  double ApTemplate::*field;
+  double lo, hi;
+};
+constexpr ApBound kApBounds[] = {{&ApTemplate::apd0, 150, 420},
+                                 {&ApTemplate::k, 0, 1.5},
+                                 {&ApTemplate::transmural_ms, -30, 60},
+                                 {&ApTemplate::apicobasal_ms, -40, 60},
+                                 {&ApTemplate::tau_rep, 6, 30}};
+
+ApTemplate decode_ap(const std::vector<double>& u, const ApTemplate& start) {
+  ApTemplate ap = start;
+  for (size_t i = 0; i < std::size(kApBounds); ++i)
+    ap.*(kApBounds[i].field) = kApBounds[i].lo + u[i] * (kApBounds[i].hi - kApBounds[i].lo);
+  return ap;
+}
+
+std::vector<double> start_ap(const ApTemplate& ap) {
+  std::vector<double> u;
+  for (const auto& b : kApBounds) u.push_back(unit(ap.*(b.field), b.lo, b.hi));
+  return u;
+}
+
+/// A stage: minimise `objective` over the unit box from u0 with BOBYQA within `budget`
+/// evaluations; returns the best point seen (also when NLopt stops on round-off).
+template <class F>
+std::vector<double> minimise(F objective, std::vector<double> u0, long budget, unsigned seed, int stage,
+                             const CalibrationOptions& o, double& best) {
+  std::vector<double> best_u = u0;
+  best = INFINITY;
+  long count = 0;
+  auto f = [&](const std::vector<double>& u) {
+    const double v = objective(u);
+    ++count;
+    if (v < best) {
+      best = v, best_u = u;
+      if (o.progress) o.progress(stage, count, v);
+    }
+    return v;
+  };
+  if (u0.empty()) return u0;
+  nlopt::srand(seed);
+  nlopt::opt opt(nlopt::LN_BOBYQA, unsigned(u0.size()));
+  opt.set_lower_bounds(std::vector<double>(u0.size(), 0.0));
+  opt.set_upper_bounds(std::vector<double>(u0.size(), 1.0));
+  opt.set_initial_step(0.15);
+  opt.set_maxeval(int(budget));
+  opt.set_xtol_abs(1e-4);
+  using Fn = decltype(f);
+  opt.set_min_objective(
+      [](const std::vector<double>& u, std::vector<double>&, void* data) { return (*static_cast<Fn*>(data))(u); }, &f);
+  double value = 0;
+  try {
+    opt.optimize(u0, value);
+  } catch (const nlopt::roundoff_limited&) {
+  } catch (const nlopt::forced_stop&) {
+  }
+  return best_u;
+}
+
+/// Objective of one window: mean (1 − CC) + ½ relative residual + 0.1 (Δ/10 ms)².
+double window_objective(const FitReport& r, bool t_wave) {
+  double cc = 0;
+  for (const auto& l : r.leads) cc += 1 - (t_wave ? l.cc_t : l.cc_qrs);
+  const double delta = t_wave ? r.qt_model_ms - r.qt_beat_ms : r.qrs_model_ms - r.qrs_beat_ms;
+  return cc / double(r.leads.size()) + 0.5 * (t_wave ? r.relative_residual_t : r.relative_residual_qrs) +
+         0.1 * (delta / 10) * (delta / 10);
+}
+
+constexpr double kFailed = 1e3; // objective of a parameter set that cannot be simulated
+
+} // namespace
+
+Eigen::VectorXd model_activation(const CalibrationModel& m, const CalibrationParameters& p) {
+  ActivationOptions ao;
+  ao.allow_unreached = true;
+  Eigen::VectorXd T = compute_activation(*m.mesh, m.tags, p.cv, p.sites, ao).time;
+  // Heart nodes no front reaches (the few-node islands of the sample anatomies, joined to
+  // the muscle through passive tissue only) take the time of the nearest reached heart
+  // node, as pipelines/fill_unreached.py does; more than 1 % of them is refused.
+  std::vector<int> missing, reached;
+  for (int n : m.weights->heart_nodes) (std::isfinite(T[n]) ? reached : missing).push_back(n);
+  if (missing.size() * 100 > m.weights->heart_nodes.size() || reached.empty())
+    throw AlgorithmError("calibrate: " + std::to_string(missing.size()) + " of " +
+                         std::to_string(m.weights->heart_nodes.size()) + " heart nodes unreached (more than 1 %)");
+  for (int n : missing) {
+    double best = INFINITY;
+    for (int r : reached) {
+      const double d = (m.mesh->V.row(n) - m.mesh->V.row(r)).squaredNorm();
+      if (d < best) best = d, T[n] = T[r];
+    }
+  }
+  return T;
+}
+
+analysis::Ecg forward_ecg(const CalibrationModel& m, const CalibrationParameters& p, const ApdCoordinates& coords,
+                          const EcgOptions& options, Eigen::VectorXd* activation) {
+  const Eigen::VectorXd T = model_activation(m, p);
+  if (activation) *activation = T;
+  return simulate_ecg(*m.weights, T, p.ap, options, coords);
+}
+
+CalibrationResult calibrate(const CalibrationModel& m, const analysis::Ecg& beat_in,
+                            const CalibrationParameters& start, const CalibrationOptions& o) {
+  if (start.sites.empty()) throw UsageError("calibrate: no stimulus site to start from");
+  tissue(start.cv, "myocardium"), tissue(start.cv, "endocardium");
+  const BeatComparison beat(beat_in, 1000.0 / o.ecg.dt_ms);
+  Eigen::VectorXd act;
+  const ApdCoordinates coords = apd_coordinates(*m.mesh, model_activation(m, start));
+  FitReport counts;
+  // Stage 1: activation on the QRS window.
+  auto stage1 = [&](const std::vector<double>& u) {
+    try {
+      ++counts.evaluations;
+      return window_objective(beat.compare(forward_ecg(m, decode_activation(u, start, o), coords, o.ecg)), false);
+    } catch (const AlgorithmError&) {
+      return kFailed;
+    }
+  };
+  double best1 = 0, best2 = 0;
+  const std::vector<double> u1 = minimise(stage1, start_activation(start, o), o.activation_evaluations, o.seed, 1, o, best1);
+  CalibrationParameters p = decode_activation(u1, start, o);
+  const analysis::Ecg qrs_fit = forward_ecg(m, p, coords, o.ecg, &act);
+  (void)qrs_fit;
+  // Stage 2: repolarisation on the T window, the activation fixed.
+  auto stage2 = [&](const std::vector<double>& u) {
+    try {
+      ++counts.ecg_only_evaluations;
+      return window_objective(beat.compare(simulate_ecg(*m.weights, act, decode_ap(u, p.ap), o.ecg, coords)), true);
+    } catch (const AlgorithmError&) {
+      return kFailed;
+    }
+  };
+  const std::vector<double> u2 = minimise(stage2, start_ap(p.ap), o.repolarisation_evaluations, o.seed + 1, 2, o, best2);
+  p.ap = decode_ap(u2, p.ap);
+  CalibrationResult r;
+  r.parameters = p;
+  r.ecg = simulate_ecg(*m.weights, act, p.ap, o.ecg, coords);
+  r.report = beat.compare(r.ecg);
+  r.report.evaluations = counts.evaluations, r.report.ecg_only_evaluations = counts.ecg_only_evaluations;
+  r.report.objective = window_objective(r.report, false) + window_objective(r.report, true);
+  return r;
+}
+
+} // namespace ecgtwin

@@ -32,7 +32,6 @@ CalibrationParameters decode_activation(const std::vector<double>& u, const Cali
   if (o.move_sites)
     for (auto& site : p.sites) {
       for (int a = 0; a < 3; ++a) site.centre[a] += (2 * u[i++] - 1) * o.site_box_mm;
-      site.ball = true, site.nodes.clear();
     }
   auto scale = [&](double x) { return std::pow(o.cv_factor, 2 * x - 1); };
   Velocities& myo = p.cv.tissues["myocardium"];
@@ -93,22 +92,30 @@ std::vector<double> minimise(F objective, std::vector<double> u0, long budget, u
     }
     return v;
   };
-  if (u0.empty()) return u0;
+  if (u0.empty() || budget <= 0) return u0;
+  // Two BOBYQA runs: the second restarts from the best point with a smaller trust region
+  // (a fresh quadratic model), which gets out of the first run's early stalls.
   nlopt::srand(seed);
-  nlopt::opt opt(nlopt::LN_BOBYQA, unsigned(u0.size()));
-  opt.set_lower_bounds(std::vector<double>(u0.size(), 0.0));
-  opt.set_upper_bounds(std::vector<double>(u0.size(), 1.0));
-  opt.set_initial_step(0.15);
-  opt.set_maxeval(int(budget));
-  opt.set_xtol_abs(1e-4);
-  using Fn = decltype(f);
-  opt.set_min_objective(
-      [](const std::vector<double>& u, std::vector<double>&, void* data) { return (*static_cast<Fn*>(data))(u); }, &f);
-  double value = 0;
-  try {
-    opt.optimize(u0, value);
-  } catch (const nlopt::roundoff_limited&) {
-  } catch (const nlopt::forced_stop&) {
+  const std::pair<long, double> runs[] = {{budget - budget / 3, 0.15}, {budget / 3, 0.04}};
+  for (const auto& [evaluations, step] : runs) {
+    if (evaluations <= 0) continue;
+    nlopt::opt opt(nlopt::LN_BOBYQA, unsigned(u0.size()));
+    opt.set_lower_bounds(std::vector<double>(u0.size(), 0.0));
+    opt.set_upper_bounds(std::vector<double>(u0.size(), 1.0));
+    opt.set_initial_step(step);
+    opt.set_maxeval(int(evaluations));
+    opt.set_xtol_abs(1e-5);
+    using Fn = decltype(f);
+    opt.set_min_objective(
+        [](const std::vector<double>& u, std::vector<double>&, void* data) { return (*static_cast<Fn*>(data))(u); },
+        &f);
+    std::vector<double> u = best_u;
+    double value = 0;
+    try {
+      opt.optimize(u, value);
+    } catch (const nlopt::roundoff_limited&) {
+    } catch (const nlopt::forced_stop&) {
+    }
   }
   return best_u;
 }
@@ -123,6 +130,25 @@ double window_objective(const FitReport& r, bool t_wave) {
 }
 
 constexpr double kFailed = 1e3; // objective of a parameter set that cannot be simulated
+
+/// Node-list sites as balls (centre = the nodes' centroid, radius = the farthest node's
+/// distance, at least 1 mm), so that their centres can move.
+std::vector<StimulusSite> as_balls(std::vector<StimulusSite> sites, const Points& V) {
+  for (auto& s : sites) {
+    if (s.ball) continue;
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (long n : s.nodes) {
+      if (n < 0 || n >= V.rows()) throw UsageError("calibrate: site '" + s.name + "' has node " + std::to_string(n) +
+                                                   " outside the model (" + std::to_string(V.rows()) + " nodes)");
+      c += V.row(n).transpose();
+    }
+    c /= double(s.nodes.size());
+    double r = 1;
+    for (long n : s.nodes) r = std::max(r, (V.row(n).transpose() - c).norm() * (1 + 1e-9));
+    s.ball = true, s.centre = c, s.radius = r, s.nodes.clear();
+  }
+  return sites;
+}
 
 } // namespace
 
@@ -156,9 +182,11 @@ analysis::Ecg forward_ecg(const CalibrationModel& m, const CalibrationParameters
 }
 
 CalibrationResult calibrate(const CalibrationModel& m, const analysis::Ecg& beat_in,
-                            const CalibrationParameters& start, const CalibrationOptions& o) {
-  if (start.sites.empty()) throw UsageError("calibrate: no stimulus site to start from");
-  tissue(start.cv, "myocardium"), tissue(start.cv, "endocardium");
+                            const CalibrationParameters& start_in, const CalibrationOptions& o) {
+  if (start_in.sites.empty()) throw UsageError("calibrate: no stimulus site to start from");
+  tissue(start_in.cv, "myocardium"), tissue(start_in.cv, "endocardium");
+  CalibrationParameters start = start_in;
+  if (o.move_sites) start.sites = as_balls(start.sites, m.mesh->V);
   const BeatComparison beat(beat_in, 1000.0 / o.ecg.dt_ms);
   Eigen::VectorXd act;
   const ApdCoordinates coords = apd_coordinates(*m.mesh, model_activation(m, start));

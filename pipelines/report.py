@@ -194,7 +194,7 @@ def bspm(page, study, t, ref):
     tr = float(t[qrs][np.argmax(ref[qrs, j("II")])])
     after = qrs & (t >= tr)
     ts = float(t[after][np.argmin(ref[after, j("V4")])])
-    act = read_activation(os.path.join(R, "activation.vtu"))
+    act = os.path.join(R, "activation.vtu")  # V_m from `ecgtwin sources` (studyio.vm_at_times)
     names, phi = potentials(lf, act, [tr, ts])
     # Check the method on the nine electrodes against the ECG verb.
     n9, p9 = potentials(os.path.join(R, "lf.json"), act, [tr, ts])

@@ -148,7 +148,7 @@ REPORT_INPUTS := $(REF)/ecg.csv $(BSPM) $(C)/metrics.csv $(E)/metrics.csv $(E)/a
   $(R_FILES) $(A_REPORT_INPUTS) $(PIPELINES)/report.py $(PIPELINES)/findings.py $(PIPELINES)/figures.py $(PIPELINES)/studyio.py
 $(REPORT): $(REPORT_INPUTS)
 	@mkdir -p $(@D)
-	$(PYTHON) $(PIPELINES)/report.py --study $(OUT) --model $(MODEL) -o $@
+	ECGTWIN=$(ECGTWIN) $(PYTHON) $(PIPELINES)/report.py --study $(OUT) --model $(MODEL) -o $@
 	@echo "study: report $(abspath $@)"
 report: $(REPORT)
 

@@ -1,6 +1,7 @@
 """Reading the study's outputs (ECG CSV, compare metrics, lead weights, activation) and
-the body-surface potentials phi = W V_m at chosen instants (the AP template of
-docs/forward_eikonal.md, defaults or ap.json), for the figures and the report."""
+the body-surface potentials phi = W V_m at chosen instants (V_m from `ecgtwin sources`:
+the AP template of docs/source_model.md is defined once, in the binary), for the figures
+and the report."""
 import csv
 import json
 import os
@@ -43,20 +44,25 @@ def read_json(path):
         return json.load(f)
 
 
-AP_DEFAULTS = {"rest": -85.0, "peak": 20.0, "tau_up": 0.5, "tau_rep": 8.0, "apd0": 280.0, "k": 1.5}
-
-
-def vm_at(T, t, ap=None):
-    """V_m (mV) of nodes with activation T (ms, NaN = none) at time t (ms)."""
-    p = dict(AP_DEFAULTS, **(ap or {}))
-    V = np.full(T.shape, p["rest"])
-    ok = np.isfinite(T)
-    apd = p["apd0"] - p["k"] * (T[ok] - np.nanmin(T))
-    tau = t - T[ok]
-    up = np.where(tau < 0, 0.0, 1.0 - np.exp(-np.clip(tau, 0, None) / p["tau_up"]))
-    rep = 1.0 / (1.0 + np.exp(np.clip((tau - apd) / p["tau_rep"], -700, 700)))
-    V[ok] = p["rest"] + (p["peak"] - p["rest"]) * up * rep
-    return V
+def vm_at_times(activation_vtu, times, ap_json=None, ecgtwin=None):
+    """V_m (mV, nodes x len(times)) of the activation mesh's nodes at the given instants,
+    from `ecgtwin sources` (the one definition of the AP template and the APD rule,
+    forward/ap_template.h; the binary is $ECGTWIN unless given)."""
+    import subprocess
+    import tempfile
+    exe = ecgtwin or os.environ.get("ECGTWIN", "ecgtwin")
+    cols = []
+    with tempfile.TemporaryDirectory() as tmp:
+        igb = os.path.join(tmp, "vm.igb")
+        for t in times:
+            cmd = [exe, "sources", activation_vtu, "--t0", repr(float(t)), "--samples", "1", "-o", igb, "-q"]
+            if ap_json:
+                cmd += ["--ap", ap_json]
+            subprocess.run(cmd, check=True)
+            with open(igb, "rb") as f:
+                f.seek(1024)
+                cols.append(np.frombuffer(f.read(), dtype="<f4").astype(float))
+    return np.column_stack(cols)
 
 
 def read_activation(path):
@@ -76,13 +82,13 @@ def read_vtp_point_data(path, names):
     return {n: vtk_to_numpy(pd.GetArray(n)).astype(float).ravel() for n in names}
 
 
-def potentials(lf_json, activation, times):
+def potentials(lf_json, activation_vtu, times, ap_json=None):
     """Electrode potentials phi (electrodes x len(times)) from lead weights and the
-    activation on the lead weights' model (node for node, through heart_nodes)."""
+    activation mesh of the lead weights' model (node for node, through heart_nodes)."""
     meta = read_json(lf_json)
     W = np.load(os.path.splitext(lf_json)[0] + ".npy")
-    T = activation[np.asarray(meta["heart_nodes"], dtype=int)]
-    phi = np.column_stack([W @ vm_at(T, t) for t in times])
+    vm = vm_at_times(activation_vtu, times, ap_json)
+    phi = W @ vm[np.asarray(meta["heart_nodes"], dtype=int)]
     names = [e["name"] for e in meta["electrodes"]]
     return names, phi
 

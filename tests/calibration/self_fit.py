@@ -1,0 +1,126 @@
+"""`ecgtwin calibrate` fits a model's own ECG back. On the tiny sample model (one lead-field
+solve), the "measured" beat is the ECG of known parameters, computed by the study's chain
+(eikonal with tiny_stimuli.json and cv_true, fill_unreached.py, ecg with ap_true). The
+calibration starts from perturbed onsets (random, seeded), velocities and APD parameters,
+the sites fixed. Checked: the recovered ECG matches the beat (CC >= 0.99 on the QRS and on
+the T wave in every lead), the parameters within the tolerances TOL, the outputs are
+byte-identical at 1 and 2 threads, and they are the files the other verbs read (`eikonal`
+and `ecg` with the calibrated stimuli/cv/ap reproduce the calibrated ECG). A start with a
+wrong key in ap.json is refused (exit 3, naming the file and key)."""
+import json
+import os
+import random
+import subprocess
+import sys
+
+import numpy as np
+
+exe = os.environ["ECGTWIN"]
+src = os.environ["ECGTWIN_SOURCE_DIR"]
+model = os.path.join(src, "meshes", "tiny.vtu")
+stimuli = os.path.join(src, "meshes", "tiny_stimuli.json")
+fill = os.path.join(src, "pipelines", "fill_unreached.py")
+TOL = {"onset_ms": 3.0, "cv_rel": 0.12, "apd0": 15.0, "k": 0.25, "tau_rep": 4.0, "transmural_ms": 15.0,
+       "apicobasal_ms": 15.0}
+LEADS = ["I", "II", "III", "aVR", "aVL", "aVF", "V1", "V2", "V3", "V4", "V5", "V6"]
+
+
+def run(*args, expect=0):
+    p = subprocess.run(list(args), capture_output=True, text=True)
+    if p.returncode != expect:
+        sys.exit(f"{' '.join(args)}: exit {p.returncode}, expected {expect}\n{p.stderr[-3000:]}")
+    return p
+
+
+def write(path, obj):
+    with open(path, "w") as f:
+        json.dump(obj, f, indent=1)
+
+
+def read(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def simulate(stim, cv, ap, out):
+    run(exe, "eikonal", model, "--stimuli", stim, "--cv", cv, "--allow-unreached", "-o", "act_raw.vtu", "-q")
+    run("/usr/bin/python3", fill, "act_raw.vtu", "-o", "act.vtu")
+    run(exe, "ecg", "--weights", "lf.json", "--activation", "act.vtu", "--ap", ap, "-o", out, "-q")
+
+
+def ecg(path):
+    d = np.genfromtxt(path, delimiter=",", names=True)
+    return np.column_stack([d[lead] for lead in LEADS])
+
+
+run(exe, "utc", model, "-o", "utc.vtp", "-q")
+run(exe, "electrodes", "utc.vtp", "-o", "electrodes.json", "-q")
+run(exe, "leadfield", model, "--electrodes", "electrodes.json", "-o", "lf.json", "-q")
+
+cv_true = {"units": "m/s", "tissues": {"myocardium": {"fibre": 0.6, "sheet": 0.4, "normal": 0.2},
+                                       "endocardium": {"fibre": 2.0, "sheet": 1.0, "normal": 0.5}}}
+ap_true = {"apd0": 300.0, "k": 0.5, "tau_rep": 20.0, "transmural_ms": 25.0, "apicobasal_ms": 20.0}
+write("cv_true.json", cv_true)
+write("ap_true.json", ap_true)
+simulate(stimuli, "cv_true.json", "ap_true.json", "beat.csv")
+
+# The perturbed start.
+rng = random.Random(19)
+st = read(stimuli)
+onsets_true = [s["onset_ms"] for s in st["sites"]]
+for s in st["sites"][1:]:
+    s["onset_ms"] = max(0.0, s["onset_ms"] + rng.choice([-1, 1]) * rng.uniform(3, 6))
+write("stimuli_start.json", st)
+cv0 = json.loads(json.dumps(cv_true))
+for t, f in (("myocardium", 1.2), ("endocardium", 0.85)):
+    for d in cv0["tissues"][t]:
+        cv0["tissues"][t][d] *= f
+write("cv_start.json", cv0)
+write("ap_start.json", {"apd0": 330.0, "k": 0.3, "tau_rep": 25.0, "transmural_ms": 10.0, "apicobasal_ms": 35.0})
+
+bad = dict(ap_true, apd_0=1)
+write("ap_bad.json", bad)
+base = [exe, "calibrate", model, "--weights", "lf.json", "--beat", "beat.csv", "--fixed-sites", "--seed", "5",
+        "--stimuli", "stimuli_start.json", "--cv", "cv_start.json", "--activation-evaluations", "200",
+        "--repolarisation-evaluations", "100"]
+p = run(*base, "--ap", "ap_bad.json", "--out-stimuli", "x.json", "--out-cv", "y.json", "--out-ap", "z.json",
+        "-o", "f.json", "-q", expect=3)
+assert "ap_bad.json" in p.stderr and "apd_0" in p.stderr, p.stderr
+
+outs = {}
+for threads in (1, 2):
+    d = f"t{threads}"
+    os.makedirs(d, exist_ok=True)
+    run(*base, "--ap", "ap_start.json", "--threads", str(threads), "--out-stimuli", f"{d}/stimuli.json",
+        "--out-cv", f"{d}/cv.json", "--out-ap", f"{d}/ap.json", "--out-ecg", f"{d}/ecg.csv", "-o", f"{d}/fit.json", "-q")
+    outs[threads] = {n: open(f"{d}/{n}", "rb").read() for n in ("stimuli.json", "cv.json", "ap.json", "ecg.csv", "fit.json")}
+for n in outs[1]:
+    assert outs[1][n] == outs[2][n], f"{n} differs between 1 and 2 threads"
+
+fit = read("t1/fit.json")
+worst_q = min(l["cc_qrs"] for l in fit["leads"])
+worst_t = min(l["cc_t"] for l in fit["leads"])
+print(f"self fit: CC QRS >= {worst_q:.4f}, T >= {worst_t:.4f}; QRS {fit['qrs_ms']}, QT {fit['qt_ms']}; "
+      f"evaluations {fit['evaluations']}")
+assert worst_q >= 0.99 and worst_t >= 0.99, (worst_q, worst_t)
+assert fit["t_polarity_right"] == 12
+
+# Parameters within the tolerances.
+got_st, got_cv, got_ap = read("t1/stimuli.json"), read("t1/cv.json"), read("t1/ap.json")
+for s, want in zip(got_st["sites"], onsets_true):
+    assert abs(s["onset_ms"] - want) <= TOL["onset_ms"], (s["name"], s["onset_ms"], want)
+for t in cv_true["tissues"]:
+    for d, want in cv_true["tissues"][t].items():
+        got = got_cv["tissues"][t][d]
+        assert abs(got / want - 1) <= TOL["cv_rel"], (t, d, got, want)
+for key, want in ap_true.items():
+    assert abs(got_ap[key] - want) <= TOL[key], (key, got_ap[key], want)
+print("parameters:", {k: round(got_ap[k], 2) for k in ap_true}, [round(s["onset_ms"], 2) for s in got_st["sites"]])
+
+# The files are what the other verbs read: the chain reproduces the calibrated ECG.
+simulate("t1/stimuli.json", "t1/cv.json", "t1/ap.json", "chain.csv")
+a, b = ecg("chain.csv"), ecg("t1/ecg.csv")
+n = min(len(a), len(b))
+err = np.abs(a[:n] - b[:n]).max() / np.abs(b).max()
+assert err < 1e-3, err
+print("self fit: ok")

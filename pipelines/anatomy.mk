@@ -76,10 +76,10 @@ $(A)/v/%/activation_cv.vtu: $(A)/v/%/heart.vtu $(A)/stimuli.json
 	$(call activation,$@,$<,$(A)/stimuli.json)
 $(A)/ecg/%_act.csv: $(A)/v/%/lf.json $(A)/activation.vtu $(A)/v/%/heart_in_model.nod
 	@mkdir -p $(@D)
-	$(ECGTWIN) ecg --weights $< --activation $(A)/activation.vtu --map $(A)/v/$*/heart_in_model.nod -o $@ -q
+	$(ECGTWIN) ecg --weights $< --activation $(A)/activation.vtu --map $(A)/v/$*/heart_in_model.nod $(ECG_FLAGS) -o $@ -q
 $(A)/ecg/%_cv.csv: $(A)/v/%/lf.json $(A)/v/%/activation_cv.vtu $(A)/v/%/heart_in_model.nod
 	@mkdir -p $(@D)
-	$(ECGTWIN) ecg --weights $< --activation $(A)/v/$*/activation_cv.vtu --map $(A)/v/$*/heart_in_model.nod -o $@ -q
+	$(ECGTWIN) ecg --weights $< --activation $(A)/v/$*/activation_cv.vtu --map $(A)/v/$*/heart_in_model.nod $(ECG_FLAGS) -o $@ -q
 $(A)/metrics.csv: $(A)/ecg/ref_act.csv $(A_ECGS)
 	$(ECGTWIN) compare $^ -o $@ -q
 anatomy: $(A_HEARTS) $(A_MODELS) $(A_MAPS) $(A_LFS) $(A_ACTS) $(A)/metrics.csv

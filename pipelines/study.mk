@@ -27,12 +27,19 @@ export OPENBLAS_NUM_THREADS
 # reached node (pipelines/fill_unreached.py); default: eikonal refuses them.
 EIKONAL_FLAGS ?=
 UNREACHED ?= refuse
+# Source-model parameters (docs/source_model.md; calibrated ones from `ecgtwin calibrate`,
+# docs/calibration.md): CV=cv.json for every `eikonal`, AP=ap.json for every `ecg` and
+# `bspm`; empty = the verbs' defaults.
+CV ?=
+AP ?=
+CV_FLAGS := $(if $(CV),--cv $(CV))
+ECG_FLAGS := $(if $(AP),--ap $(AP))
 # $(call activation,TARGET,MESH,STIMULI): the rule's recipe lines.
 ifeq ($(UNREACHED),fill)
-activation = $(ECGTWIN) eikonal $2 --stimuli $3 $(EIKONAL_FLAGS) --allow-unreached -o $(1:.vtu=_eikonal.vtu) -q\
+activation = $(ECGTWIN) eikonal $2 --stimuli $3 $(CV_FLAGS) $(EIKONAL_FLAGS) --allow-unreached -o $(1:.vtu=_eikonal.vtu) -q\
   && $(PYTHON) $(PIPELINES)/fill_unreached.py $(1:.vtu=_eikonal.vtu) -o $1
 else
-activation = $(ECGTWIN) eikonal $2 --stimuli $3 $(EIKONAL_FLAGS) -o $1 -q
+activation = $(ECGTWIN) eikonal $2 --stimuli $3 $(CV_FLAGS) $(EIKONAL_FLAGS) -o $1 -q
 endif
 # Reduced runs (tests): SUBSET=N keeps the first N variants of each experiment.
 SUBSET ?=
@@ -54,13 +61,13 @@ $(REF)/utc.vtp: $(MODEL)
 	$(ECGTWIN) utc $(MODEL) -o $@ -q
 $(REF)/electrodes.json: $(REF)/utc.vtp
 	$(ECGTWIN) electrodes $< -o $@ -q
-$(REF)/activation.vtu: $(MODEL) $(STIMULI)
+$(REF)/activation.vtu: $(MODEL) $(STIMULI) $(CV)
 	@mkdir -p $(@D)
 	$(call activation,$@,$(MODEL),$(STIMULI))
 $(REF)/lf.json: $(MODEL) $(REF)/electrodes.json
 	$(ECGTWIN) leadfield $(MODEL) --electrodes $(REF)/electrodes.json -o $@ -q
-$(REF)/ecg.csv: $(REF)/lf.json $(REF)/activation.vtu
-	$(ECGTWIN) ecg --weights $< --activation $(REF)/activation.vtu -o $@ -q
+$(REF)/ecg.csv: $(REF)/lf.json $(REF)/activation.vtu $(AP)
+	$(ECGTWIN) ecg --weights $< --activation $(REF)/activation.vtu $(ECG_FLAGS) -o $@ -q
 # Body-surface potential maps at the R peak of II and the S peak of V4: `ecgtwin bspm`
 # (direct forward solves on every skin node) when the binary has it, otherwise the lead
 # weights of a body-surface grid (rows x 2 rows skin points) and phi = W V_m in report.py.
@@ -68,8 +75,8 @@ HAVE_BSPM := $(shell $(ECGTWIN) --help 2>/dev/null | grep -Eq '^ +bspm ' && echo
 BSPM_ROWS ?= 12
 ifeq ($(HAVE_BSPM),yes)
 BSPM := $(REF)/bspm.vtp
-$(REF)/bspm.vtp: $(MODEL) $(REF)/lf.json $(REF)/activation.vtu
-	$(ECGTWIN) bspm $(MODEL) --weights $(REF)/lf.json --activation $(REF)/activation.vtu --at II:max --at V4:min -o $@ -q
+$(REF)/bspm.vtp: $(MODEL) $(REF)/lf.json $(REF)/activation.vtu $(AP)
+	$(ECGTWIN) bspm $(MODEL) --weights $(REF)/lf.json --activation $(REF)/activation.vtu $(ECG_FLAGS) --at II:max --at V4:min -o $@ -q
 else
 BSPM := $(REF)/lf_grid.json
 $(REF)/grid.json: $(REF)/utc.vtp
@@ -105,7 +112,7 @@ $(C)/lf/%.json: $(MODEL) $(REF)/electrodes.json
 	$(ECGTWIN) leadfield $(MODEL) --electrodes $(REF)/electrodes.json $(foreach t,$(or $(REMOVE_$*),$*),--remove-tissue $t) -o $@ -q
 $(C)/ecg/%.csv: $(C)/lf/%.json $(REF)/activation.vtu
 	@mkdir -p $(@D)
-	$(ECGTWIN) ecg --weights $< --activation $(REF)/activation.vtu -o $@ -q
+	$(ECGTWIN) ecg --weights $< --activation $(REF)/activation.vtu $(ECG_FLAGS) -o $@ -q
 $(C)/metrics.csv: $(REF)/ecg.csv $(C_ECGS)
 	$(ECGTWIN) compare $^ -o $@ -q
 conductivity: $(C_LFS) $(C)/metrics.csv
@@ -136,7 +143,7 @@ $(E)/lf/%.json: $(E)/sets/%.json $(MODEL)
 	$(ECGTWIN) leadfield $(MODEL) --electrodes $< -o $@ -q
 $(E)/ecg/%.csv: $(E)/lf/%.json $(REF)/activation.vtu
 	@mkdir -p $(@D)
-	$(ECGTWIN) ecg --weights $< --activation $(REF)/activation.vtu -o $@ -q
+	$(ECGTWIN) ecg --weights $< --activation $(REF)/activation.vtu $(ECG_FLAGS) -o $@ -q
 $(E)/metrics.csv: $(REF)/ecg.csv $(E_ECGS)
 	$(ECGTWIN) compare $^ -o $@ -q
 electrodes: $(E_SETS) $(E_LFS) $(E)/metrics.csv
@@ -148,7 +155,7 @@ REPORT_INPUTS := $(REF)/ecg.csv $(BSPM) $(C)/metrics.csv $(E)/metrics.csv $(E)/a
   $(R_FILES) $(A_REPORT_INPUTS) $(PIPELINES)/report.py $(PIPELINES)/findings.py $(PIPELINES)/figures.py $(PIPELINES)/studyio.py
 $(REPORT): $(REPORT_INPUTS)
 	@mkdir -p $(@D)
-	ECGTWIN=$(ECGTWIN) $(PYTHON) $(PIPELINES)/report.py --study $(OUT) --model $(MODEL) -o $@
+	ECGTWIN=$(ECGTWIN) AP=$(AP) $(PYTHON) $(PIPELINES)/report.py --study $(OUT) --model $(MODEL) -o $@
 	@echo "study: report $(abspath $@)"
 report: $(REPORT)
 

@@ -47,7 +47,7 @@ def read_json(path):
 def vm_at_times(activation_vtu, times, ap_json=None, ecgtwin=None):
     """V_m (mV, nodes x len(times)) of the activation mesh's nodes at the given instants,
     from `ecgtwin sources` (the one definition of the AP template and the APD rule,
-    forward/ap_template.h; the binary is $ECGTWIN unless given)."""
+    forward/ap_template.h; the binary is $ECGTWIN unless given, ap.json $AP unless given)."""
     import subprocess
     import tempfile
     exe = ecgtwin or os.environ.get("ECGTWIN", "ecgtwin")
@@ -56,8 +56,9 @@ def vm_at_times(activation_vtu, times, ap_json=None, ecgtwin=None):
         igb = os.path.join(tmp, "vm.igb")
         for t in times:
             cmd = [exe, "sources", activation_vtu, "--t0", repr(float(t)), "--samples", "1", "-o", igb, "-q"]
-            if ap_json:
-                cmd += ["--ap", ap_json]
+            ap = ap_json or os.environ.get("AP")
+            if ap:
+                cmd += ["--ap", ap]
             subprocess.run(cmd, check=True)
             with open(igb, "rb") as f:
                 f.seek(1024)

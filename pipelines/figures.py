@@ -159,3 +159,25 @@ def bspm_scatter(phi, z, maps, titles, base):
         fig.colorbar(sc, ax=ax, label="mV")
     fig.tight_layout()
     return save(fig, base)
+
+
+def model_vs_beat(t_beat, beat, t_model, model, fit, title, base):
+    """12 leads: the recording's mean beat (black) and the calibrated model's ECG (red),
+    the model shifted by the fit's lag and scaled by its gain (`ecgtwin calibrate`'s
+    report), each lead titled with its CC on the QRS and on the T wave."""
+    fig, axs = _grid(title)
+    lag, gain = fit["lag_ms"], fit["gain"]
+    cc = {l["lead"]: l for l in fit["leads"]}
+    for j, ax in enumerate(axs):
+        lead = LEADS[j]
+        ax.plot(t_beat, beat[:, j], color="k", lw=1.3, label="recording")
+        ax.plot(t_model - lag, gain * model[:, j], color="tab:red", lw=1.0, label="model")
+        for w in (fit["qrs_window_ms"], fit["t_window_ms"]):
+            ax.axvspan(w[0], w[1], color="0.9", zorder=0)
+        ax.set_title(f"{lead}  CC QRS {cc[lead]['cc_qrs']:.2f}, T {cc[lead]['cc_t']:.2f}", fontsize=9)
+        ax.set_xlim(fit["qrs_window_ms"][0] - 60, fit["t_window_ms"][1] + 60)
+        ax.grid(alpha=0.3)
+    axs[0].legend(fontsize=8)
+    for ax in axs[2::3]:
+        ax.set_xlabel("time (ms, recording)")
+    return save(fig, base)

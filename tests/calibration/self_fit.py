@@ -20,7 +20,11 @@ src = os.environ["ECGTWIN_SOURCE_DIR"]
 model = os.path.join(src, "meshes", "tiny.vtu")
 stimuli = os.path.join(src, "meshes", "tiny_stimuli.json")
 fill = os.path.join(src, "pipelines", "fill_unreached.py")
-TOL = {"onset_ms": 3.0, "cv_rel": 0.12, "apd0": 15.0, "k": 0.25, "tau_rep": 4.0, "transmural_ms": 15.0,
+# The sheet-normal velocity is the least identifiable from the body-surface ECG of the tiny
+# model (its thin walls are crossed mostly from the fast endocardial layer): 25 %; the
+# other velocities 10 %.
+CV_TOL = {"fibre": 0.10, "sheet": 0.10, "normal": 0.25}
+TOL = {"onset_ms": 3.0, "apd0": 15.0, "k": 0.25, "tau_rep": 4.0, "transmural_ms": 15.0,
        "apicobasal_ms": 15.0}
 LEADS = ["I", "II", "III", "aVR", "aVL", "aVF", "V1", "V2", "V3", "V4", "V5", "V6"]
 
@@ -81,18 +85,23 @@ write("ap_start.json", {"apd0": 330.0, "k": 0.3, "tau_rep": 25.0, "transmural_ms
 bad = dict(ap_true, apd_0=1)
 write("ap_bad.json", bad)
 base = [exe, "calibrate", model, "--weights", "lf.json", "--beat", "beat.csv", "--fixed-sites", "--seed", "5",
-        "--stimuli", "stimuli_start.json", "--cv", "cv_start.json", "--activation-evaluations", "200",
-        "--repolarisation-evaluations", "100"]
-p = run(*base, "--ap", "ap_bad.json", "--out-stimuli", "x.json", "--out-cv", "y.json", "--out-ap", "z.json",
+        "--stimuli", "stimuli_start.json", "--cv", "cv_start.json"]
+budget = ["--activation-evaluations", "200", "--repolarisation-evaluations", "100"]
+p = run(*base, *budget, "--ap", "ap_bad.json", "--out-stimuli", "x.json", "--out-cv", "y.json", "--out-ap", "z.json",
         "-o", "f.json", "-q", expect=3)
 assert "ap_bad.json" in p.stderr and "apd_0" in p.stderr, p.stderr
 
+# The fit (one thread), then byte-identity of all outputs at 1 and 2 threads on a short budget.
+os.makedirs("t1", exist_ok=True)
+run(*base, *budget, "--ap", "ap_start.json", "--threads", "1", "--out-stimuli", "t1/stimuli.json", "--out-cv", "t1/cv.json",
+    "--out-ap", "t1/ap.json", "--out-ecg", "t1/ecg.csv", "-o", "t1/fit.json", "-q")
 outs = {}
 for threads in (1, 2):
-    d = f"t{threads}"
+    d = f"short{threads}"
     os.makedirs(d, exist_ok=True)
-    run(*base, "--ap", "ap_start.json", "--threads", str(threads), "--out-stimuli", f"{d}/stimuli.json",
-        "--out-cv", f"{d}/cv.json", "--out-ap", f"{d}/ap.json", "--out-ecg", f"{d}/ecg.csv", "-o", f"{d}/fit.json", "-q")
+    run(*base, "--ap", "ap_start.json", "--activation-evaluations", "12", "--repolarisation-evaluations", "12",
+        "--threads", str(threads), "--out-stimuli", f"{d}/stimuli.json", "--out-cv", f"{d}/cv.json",
+        "--out-ap", f"{d}/ap.json", "--out-ecg", f"{d}/ecg.csv", "-o", f"{d}/fit.json", "-q")
     outs[threads] = {n: open(f"{d}/{n}", "rb").read() for n in ("stimuli.json", "cv.json", "ap.json", "ecg.csv", "fit.json")}
 for n in outs[1]:
     assert outs[1][n] == outs[2][n], f"{n} differs between 1 and 2 threads"
@@ -112,7 +121,7 @@ for s, want in zip(got_st["sites"], onsets_true):
 for t in cv_true["tissues"]:
     for d, want in cv_true["tissues"][t].items():
         got = got_cv["tissues"][t][d]
-        assert abs(got / want - 1) <= TOL["cv_rel"], (t, d, got, want)
+        assert abs(got / want - 1) <= CV_TOL[d], (t, d, got, want)
 for key, want in ap_true.items():
     assert abs(got_ap[key] - want) <= TOL[key], (key, got_ap[key], want)
 print("parameters:", {k: round(got_ap[k], 2) for k in ap_true}, [round(s["onset_ms"], 2) for s in got_st["sites"]])

@@ -150,6 +150,24 @@ std::vector<StimulusSite> as_balls(std::vector<StimulusSite> sites, const Points
   return sites;
 }
 
+/// Ball sites back as node lists (the active nodes each ball stimulates, as the Eikonal
+/// solver resolves it), so that the calibrated stimuli.json keeps model node ids: they
+/// follow the heart through transforms and are renumbered onto submeshes by position.
+std::vector<StimulusSite> as_node_lists(std::vector<StimulusSite> sites, const Points& V,
+                                        const Eigen::VectorXd& activation) {
+  std::vector<char> active(size_t(V.rows()), 0);
+  for (Eigen::Index i = 0; i < V.rows() && i < activation.size(); ++i) active[size_t(i)] = std::isfinite(activation[i]);
+  for (auto& s : sites) {
+    if (!s.ball) continue;
+    const Eigen::VectorXd t = stimulus_times({s}, V, active, "calibrated stimuli");
+    s.nodes.clear();
+    for (Eigen::Index i = 0; i < t.size(); ++i)
+      if (std::isfinite(t[i])) s.nodes.push_back(long(i));
+    s.ball = false;
+  }
+  return sites;
+}
+
 } // namespace
 
 Eigen::VectorXd model_activation(const CalibrationModel& m, const CalibrationParameters& p) {
@@ -218,6 +236,7 @@ CalibrationResult calibrate(const CalibrationModel& m, const analysis::Ecg& beat
   p.ap = decode_ap(u2, p.ap);
   CalibrationResult r;
   r.parameters = p;
+  r.parameters.sites = as_node_lists(p.sites, m.mesh->V, act);
   r.ecg = simulate_ecg(*m.weights, act, p.ap, o.ecg, coords);
   r.report = beat.compare(r.ecg);
   r.report.evaluations = counts.evaluations, r.report.ecg_only_evaluations = counts.ecg_only_evaluations;

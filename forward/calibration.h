@@ -108,7 +108,7 @@ struct CalibrationOptions {
 };
 
 struct CalibrationResult {
-  CalibrationParameters parameters;
+  CalibrationParameters parameters; ///< sites as node lists of the model (moved balls resolved)
   analysis::Ecg ecg; ///< the calibrated model's ECG (its own time axis, no gain)
   FitReport report;
 };

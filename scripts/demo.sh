@@ -28,8 +28,12 @@ fi
 # halo leaves the torso where the ball does); if it refuses the model, the study stops.
 model="$out/small.vtu"; halo_flags="${DEMO_HALO_FLAGS:-}"; remesh_flags="${DEMO_REMESH_FLAGS:-}"
 t_anatomy=$((SECONDS - start))
+# The small model calibrated to the PTB-XL recording HR06004 (`ecgtwin calibrate`,
+# docs/calibration.md): its fascicle sites and onsets, velocities and AP parameters.
+cal="$root/meshes/small_HR06004"
 # shellcheck disable=SC2086
 make -f "$root/pipelines/study.mk" -j "${DEMO_JOBS:-2}" MODEL="$model" OUT="$out/study" \
+     STIMULI="${cal}_stimuli.json" CV="${cal}_cv.json" AP="${cal}_ap.json" \
      ECGTWIN="$e" SHARED="$shared" HALO_FLAGS="$halo_flags" REMESH_FLAGS="$remesh_flags" ${DEMO_MAKEFLAGS:-} >"$out/study.log" 2>&1 || {
   tail -n 30 "$out/study.log" >&2; echo "demo: the study failed, log in $out/study.log" >&2; exit 1; }
 t_total=$((SECONDS - start))

@@ -221,8 +221,7 @@ CalibrationResult calibrate(const CalibrationModel& m, const analysis::Ecg& beat
   double best1 = 0, best2 = 0;
   const std::vector<double> u1 = minimise(stage1, start_activation(start, o), o.activation_evaluations, o.seed, 1, o, best1);
   CalibrationParameters p = decode_activation(u1, start, o);
-  const analysis::Ecg qrs_fit = forward_ecg(m, p, coords, o.ecg, &act);
-  (void)qrs_fit;
+  act = model_activation(m, p);
   // Stage 2: repolarisation on the T window, the activation fixed.
   auto stage2 = [&](const std::vector<double>& u) {
     try {

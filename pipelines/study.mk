@@ -34,6 +34,8 @@ CV ?=
 AP ?=
 CV_FLAGS := $(if $(CV),--cv $(CV))
 ECG_FLAGS := $(if $(AP),--ap $(AP))
+# report.py computes V_m with the binary (studyio.vm_at_times) and the same ap.json.
+export ECGTWIN AP
 # $(call activation,TARGET,MESH,STIMULI): the rule's recipe lines.
 ifeq ($(UNREACHED),fill)
 activation = $(ECGTWIN) eikonal $2 --stimuli $3 $(CV_FLAGS) $(EIKONAL_FLAGS) --allow-unreached -o $(1:.vtu=_eikonal.vtu) -q\
@@ -155,7 +157,7 @@ REPORT_INPUTS := $(REF)/ecg.csv $(BSPM) $(C)/metrics.csv $(E)/metrics.csv $(E)/a
   $(R_FILES) $(A_REPORT_INPUTS) $(PIPELINES)/report.py $(PIPELINES)/findings.py $(PIPELINES)/figures.py $(PIPELINES)/studyio.py
 $(REPORT): $(REPORT_INPUTS)
 	@mkdir -p $(@D)
-	ECGTWIN=$(ECGTWIN) AP=$(AP) $(PYTHON) $(PIPELINES)/report.py --study $(OUT) --model $(MODEL) -o $@
+	$(PYTHON) $(PIPELINES)/report.py --study $(OUT) --model $(MODEL) -o $@
 	@echo "study: report $(abspath $@)"
 report: $(REPORT)
 

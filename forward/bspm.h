@@ -68,7 +68,8 @@ struct BodySurfacePotentials {
 /// allocating) if the solver's estimated memory exceeds options.solver's limit.
 BodySurfacePotentials body_surface_potentials(const TetMesh& model, const TagTable& tags,
                                               const LeadWeights& lw, const Eigen::VectorXd& activation,
-                                              const ApTemplate& ap, const BspmOptions& options);
+                                              const ApTemplate& ap, const BspmOptions& options,
+                                              const ApdCoordinates& coords = {});
 
 /// Writes the skin with its maps to `vtp_path` (VTP, point data "parent_id" = model node
 /// id and one array per instant, mV), the sidecar JSON beside it (same stem, ".json":

@@ -54,9 +54,10 @@ void verb_bspm(CLI::App& app) {
     o->bspm.solver.memory_limit_bytes = o->memory_gib * 1073741824.0;
     const LeadWeights lw = read_lead_weights(o->weights);
     const ApTemplate ap = o->ap.empty() ? ApTemplate{} : read_ap_template(o->ap);
-    const Eigen::VectorXd T = read_model_activation(o->activation, o->map, lw);
+    ApdCoordinates coords; // transmural and apico-basal coordinates for the APD gradients
+    const Eigen::VectorXd T = read_model_activation(o->activation, o->map, lw, &coords);
     const TetMesh model = read_mesh(o->model);
-    const BodySurfacePotentials b = body_surface_potentials(model, tags, lw, T, ap, o->bspm);
+    const BodySurfacePotentials b = body_surface_potentials(model, tags, lw, T, ap, o->bspm, coords);
     write_body_surface_potentials(c->output, o->series, b, lw, o->bspm);
     for (const auto& in : b.instants)
       log(*c, "bspm", in.name + " at " + std::to_string(in.time_ms) + " ms: " +

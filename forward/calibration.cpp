@@ -159,10 +159,12 @@ std::vector<StimulusSite> as_node_lists(std::vector<StimulusSite> sites, const P
   for (Eigen::Index i = 0; i < V.rows() && i < activation.size(); ++i) active[size_t(i)] = std::isfinite(activation[i]);
   for (auto& s : sites) {
     if (!s.ball) continue;
-    const Eigen::VectorXd t = stimulus_times({s}, V, active, "calibrated stimuli");
+    // The nodes the solver's stimulus_init gives a time: active and within the radius.
     s.nodes.clear();
-    for (Eigen::Index i = 0; i < t.size(); ++i)
-      if (std::isfinite(t[i])) s.nodes.push_back(long(i));
+    for (Eigen::Index i = 0; i < V.rows(); ++i)
+      if (active[size_t(i)] && (V.row(i).transpose() - s.centre).norm() <= s.radius) s.nodes.push_back(long(i));
+    if (s.nodes.empty())
+      throw AlgorithmError("calibrate: calibrated site '" + s.name + "' holds no active node");
     s.ball = false;
   }
   return sites;

@@ -54,6 +54,7 @@ BeatAnalysis analyse_beats(const Ecg& raw_in, const BeatOptions& o) {
   for (long j = 0; j < nl; ++j) {
     r.usable.push_back(status[j].usable);
     if (!status[j].usable) r.warnings.push_back("lead " + raw.leads[j] + " " + status[j].problem + ": excluded");
+    if (!status[j].warning.empty()) r.warnings.push_back("lead " + raw.leads[j] + " " + status[j].warning);
   }
   if (std::none_of(r.usable.begin(), r.usable.end(), [](bool b) { return b; }))
     throw AlgorithmError(who + ": no usable lead (" + (r.warnings.empty() ? "none" : r.warnings.front()) + ")");

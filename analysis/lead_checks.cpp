@@ -7,15 +7,22 @@
 namespace ecgtwin::analysis {
 namespace {
 
-// Samples lying in runs of at least `min_run` consecutive samples equal to `value`.
-long samples_in_runs(const Eigen::VectorXd& x, double value, long min_run) {
-  long total = 0, run = 0;
+struct Runs {
+  long samples = 0, count = 0;
+};
+
+// Runs of at least `min_run` consecutive samples equal to `value` that neither start at
+// the first sample nor end at the last (a constant head or tail is padding, not clipping).
+Runs runs_at(const Eigen::VectorXd& x, double value, long min_run) {
+  Runs r;
+  long run = 0;
   for (long i = 0; i <= x.size(); ++i) {
     if (i < x.size() && x(i) == value) { ++run; continue; }
-    if (run >= min_run) total += run;
+    const bool inside = run > 0 && i - run > 0 && i < x.size();
+    if (run >= min_run && inside) r.samples += run, ++r.count;
     run = 0;
   }
-  return total;
+  return r;
 }
 
 } // namespace
@@ -37,10 +44,15 @@ std::vector<LeadStatus> check_leads(const Ecg& ecg, const LeadCheckOptions& o) {
       continue;
     }
     const double vmin = s.front(), vmax = s.back();
-    const long at = samples_in_runs(x, vmax, min_run) + samples_in_runs(x, vmin, min_run);
-    if (at >= o.saturated_fraction * n) {
+    const Runs top = runs_at(x, vmax, min_run), bottom = runs_at(x, vmin, min_run);
+    const long at = top.samples + bottom.samples;
+    if (hi - lo > o.implausible_mv) {
+      std::snprintf(buf, sizeof buf, "implausible amplitude (%.2f mV peak to peak, %.2f to %.2f mV)", hi - lo, lo, hi);
+      st[j].warning = buf;
+    }
+    if (at >= o.saturated_fraction * n && top.count + bottom.count >= o.saturated_min_runs) {
       std::snprintf(buf, sizeof buf, "saturated (%.1f%% of samples clipped at %.3f / %.3f mV)", 100.0 * at / n, vmin, vmax);
-      st[j] = {false, buf};
+      st[j].usable = false, st[j].problem = buf;
     }
   }
   return st;

@@ -4,6 +4,7 @@
 #include "geometry/errors.h"
 
 #include <cctype>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <map>
@@ -71,6 +72,12 @@ void parse_gain(const std::string& g, WfdbSignal& s, bool& has_baseline, const s
   }
   s.gain = to_double(rest, file, line, "gain");
   if (s.gain == 0) s.gain = 200.0; // WFDB: gain 0 means the default
+  // A NaN gain turns every sample into NaN ("no detectable beat"), a negative one flips
+  // the lead: both are header errors, not recordings.
+  if (!std::isfinite(s.gain) || s.gain < 0)
+    throw FormatError(file, line, "gain '" + rest + "' must be a positive finite number (ADC units per " +
+                                      (unit.empty() ? std::string("mV") : unit) + ")");
+  if (!std::isfinite(s.baseline)) throw FormatError(file, line, "baseline must be finite");
   std::string u; // units are matched case-insensitively ("mv" in some CinC 2021 headers)
   for (char ch : unit) u += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   if (u.empty() || u == "mv") s.unit_to_mv = 1.0;

@@ -25,10 +25,25 @@ void check_name(const std::string& name, std::set<std::string>& seen, const std:
   if (!seen.insert(name).second) throw FormatError(where, "electrode \"" + name + "\" is given twice");
 }
 
+/// The keys an electrodes.json (ours or a hand-written layout) may hold; any other is
+/// an error naming the nearest, so that a misspelt "utc" is not silently ignored.
+void check_electrode_keys(const std::string& path, const json& j) {
+  const JsonNode root(path, j);
+  root.require_object({"units", "skin", "layout", "electrodes", "perturbation", "reference"});
+  if (root.has("units")) root.at("units").require_text();
+  for (const auto& e : root.at("electrodes").elements()) {
+    e.require_object({"name", "xyz", "node", "surface_node", "utc", "displacement_mm", "clipped"});
+    if (e.has("utc")) e.at("utc").require_object({"z", "phi"});
+    if (e.has("xyz"))
+      for (const auto& x : e.at("xyz").elements()) x.number(-1e9, 1e9);
+  }
+}
+
 std::vector<Site> read_json_layout(const std::string& path, const UtcFrame& frame) {
   json j = read_json(path);
   if (!j.is_object() || !j.contains("electrodes") || !j["electrodes"].is_array())
     throw FormatError(path, "a layout needs an \"electrodes\" array");
+  check_electrode_keys(path, j);
   std::vector<Site> out;
   std::set<std::string> seen;
   for (size_t i = 0; i < j["electrodes"].size(); ++i) {

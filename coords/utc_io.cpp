@@ -69,6 +69,11 @@ json frame_to_json(const UtcFrame& f) {
 
 UtcFrame frame_from_json(const json& j, const std::string& where) {
   if (!j.is_object()) throw FormatError(where, "a UTC frame must be a JSON object");
+  const JsonNode root(where, j);
+  root.require_object({"units", "si", "anterior", "left", "h0_mm", "h1_mm", "sections", "axis_bottom",
+                       "axis_top", "source", "skin", "skin_points", "skin_triangles"});
+  root.at("sections").require_object({"height_mm", "centroid_anterior_mm", "centroid_left_mm"});
+  if (root.has("units")) root.at("units").require_text();
   UtcFrame f;
   f.si = vec_of(j, "si", where);
   f.anterior = vec_of(j, "anterior", where);

@@ -4,6 +4,7 @@
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <unordered_map>
@@ -12,13 +13,6 @@ namespace ecgtwin {
 namespace {
 
 bool is_heart_muscle(const std::string& name) { return name == "myocardium" || name == "endocardium"; }
-
-double positive(const nlohmann::json& v, const std::string& path, const std::string& key) {
-  if (!v.is_number()) throw FormatError(path, "'" + key + "' must be a number (S/m)");
-  const double x = v.get<double>();
-  if (!std::isfinite(x) || x <= 0) throw FormatError(path, "'" + key + "' must be positive (S/m)");
-  return x;
-}
 
 } // namespace
 
@@ -41,19 +35,28 @@ Conductivities conductivity_table(const std::string& name) {
   return c;
 }
 
-Conductivities read_conductivities(const std::string& path, Conductivities c) {
-  nlohmann::json j = read_json(path);
-  if (j.contains("units") && j["units"] != "S/m") throw FormatError(path, "units must be \"S/m\"");
-  if (j.contains("tissues")) {
-    if (!j["tissues"].is_object()) throw FormatError(path, "'tissues' must be an object");
-    for (const auto& [k, v] : j["tissues"].items()) c.tissue[k] = positive(v, path, "tissues." + k);
+Conductivities read_conductivities(const std::string& path, Conductivities c,
+                                   const std::vector<std::string>& known) {
+  const nlohmann::json j = read_json(path);
+  const JsonNode root(path, j);
+  root.require_object({"units", "tissues", "heart"});
+  if (root.has("units")) root.at("units").choice({"S/m"});
+  const double huge = 1e6; // S/m; copper is 6e7, no tissue is above 10
+  if (root.has("tissues")) {
+    std::vector<std::string> names = known;
+    for (const auto& [name, value] : c.tissue) names.push_back(name);
+    names.erase(std::remove_if(names.begin(), names.end(), is_heart_muscle), names.end());
+    const JsonNode tissues = root.at("tissues");
+    tissues.require_object(names);
+    for (const auto& [name, v] : tissues.members()) c.tissue[name] = v.number(0, huge, true);
   }
-  if (j.contains("heart")) {
-    const auto& h = j["heart"];
-    if (h.contains("intra_long")) c.intra_long = positive(h["intra_long"], path, "heart.intra_long");
-    if (h.contains("intra_trans")) c.intra_trans = positive(h["intra_trans"], path, "heart.intra_trans");
-    if (h.contains("extra_long")) c.extra_long = positive(h["extra_long"], path, "heart.extra_long");
-    if (h.contains("extra_trans")) c.extra_trans = positive(h["extra_trans"], path, "heart.extra_trans");
+  if (root.has("heart")) {
+    const JsonNode h = root.at("heart");
+    h.require_object({"intra_long", "intra_trans", "extra_long", "extra_trans"});
+    double* field[4] = {&c.intra_long, &c.intra_trans, &c.extra_long, &c.extra_trans};
+    const char* key[4] = {"intra_long", "intra_trans", "extra_long", "extra_trans"};
+    for (int k = 0; k < 4; ++k)
+      if (h.has(key[k])) *field[k] = h.at(key[k]).number(0, huge, true);
   }
   return c;
 }
@@ -109,7 +112,7 @@ conductivity_tensors(const TetMesh& mesh, const TagTable& tags, const Conductivi
         throw FormatError("mesh", "heart tets need fibres for anisotropic conductivity");
       Eigen::Vector3d f = mesh.fibre.row(t).transpose();
       const double n = f.norm();
-      if (!(n > 0)) throw AlgorithmError("tet " + std::to_string(t) + " has a zero fibre");
+      if (!(n > 0) || !f.allFinite()) throw FormatError("model", "tet " + std::to_string(t) + ": fibre is zero or not finite");
       f /= n;
       s = (it + et) * Eigen::Matrix3d::Identity() + ((il + el) - (it + et)) * f * f.transpose();
     } else {

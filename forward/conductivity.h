@@ -23,8 +23,13 @@ struct Conductivities {
 /// al.); bone 0.006, liver 0.35, fat 0.037, skin 0.01, atria 0.0537 in both. "halo" gets
 /// the torso value. Throws UsageError on an unknown name.
 Conductivities conductivity_table(const std::string& name);
-/// Reads conductivity.json (tissues given there override `base`); FormatError on error.
-Conductivities read_conductivities(const std::string& path, Conductivities base);
+/// Reads conductivity.json. A partial table merges: the tissues and heart values given
+/// there override `base`, the others keep base's values. Strict: FormatError naming the
+/// file and key path on an unknown key or tissue (with the nearest valid name), a
+/// non-number, a non-finite value or one <= 0. Valid tissue names are those of `base`
+/// and `known` (e.g. the tag table's tissues).
+Conductivities read_conductivities(const std::string& path, Conductivities base,
+                                   const std::vector<std::string>& known = {});
 void write_conductivities(const std::string& path, const Conductivities& c);
 
 /// Gives each named tissue the torso conductivity (the study's inhomogeneity removals).

@@ -18,27 +18,25 @@ CvTable default_cv_table() {
   return t;
 }
 
-CvTable read_cv_table(const std::string& path) {
-  nlohmann::json j = read_json(path);
-  if (!j.is_object()) throw FormatError(path, "expected a JSON object");
-  if (j.contains("units") && j["units"] != "m/s" && j["units"] != "mm/ms")
-    throw FormatError(path, "units: expected \"m/s\" (or \"mm/ms\"), got " + j["units"].dump());
-  if (!j.contains("tissues") || !j["tissues"].is_object())
-    throw FormatError(path, "tissues: missing or not an object");
-  CvTable t;
-  for (const auto& [name, v] : j["tissues"].items()) {
-    if (!v.is_object()) throw FormatError(path, "tissues." + name + ": expected an object");
+CvTable read_cv_table(const std::string& path, const std::vector<std::string>& known, CvTable t) {
+  const nlohmann::json j = read_json(path);
+  const JsonNode root(path, j);
+  root.require_object({"units", "tissues"});
+  if (root.has("units")) root.at("units").choice({"m/s", "mm/ms"});
+  std::vector<std::string> names = known;
+  for (const auto& [name, v] : t.tissues) names.push_back(name);
+  const JsonNode tissues = root.at("tissues");
+  tissues.require_object(names);
+  for (const auto& [name, v] : tissues.members()) {
+    if (v.value().is_null()) { // explicitly passive
+      t.tissues.erase(name);
+      continue;
+    }
+    v.require_object({"fibre", "sheet", "normal"});
     Velocities vel;
     double* field[3] = {&vel.fibre, &vel.sheet, &vel.normal};
     const char* key[3] = {"fibre", "sheet", "normal"};
-    for (int k = 0; k < 3; ++k) {
-      const std::string where = "tissues." + name + "." + key[k];
-      if (!v.contains(key[k]) || !v[key[k]].is_number())
-        throw FormatError(path, where + ": missing or not a number");
-      *field[k] = v[key[k]].get<double>();
-      if (!(*field[k] > 0) || !std::isfinite(*field[k]))
-        throw FormatError(path, where + ": velocity must be positive and finite, got " + v[key[k]].dump());
-    }
+    for (int k = 0; k < 3; ++k) *field[k] = v.at(key[k]).number(0, 1e3, true); // m/s; 1 km/s is no tissue
     t.tissues[name] = vel;
   }
   return t;

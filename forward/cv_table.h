@@ -3,14 +3,17 @@
 /// solver built from them, the tag table and the mesh's fibres.
 ///
 /// cv.json: {"units": "m/s", "tissues": {"myocardium": {"fibre": 0.6, "sheet": 0.4,
-/// "normal": 0.2}, "endocardium": {...}}}. m/s = mm/ms. Tissues absent from the table
-/// (blood pools, torso) are passive: no front crosses them.
+/// "normal": 0.2}, "endocardium": {...}}}. m/s = mm/ms. A partial cv.json merges with
+/// the defaults (as conductivity.json does): a tissue it leaves out keeps its default
+/// velocities; `"NAME": null` makes a tissue passive. Tissues without velocities (blood
+/// pools, torso) are passive: no front crosses them.
 #include "forward/eikonal.h"
 #include "geometry/mesh.h"
 #include "geometry/tag_table.h"
 
 #include <map>
 #include <string>
+#include <vector>
 
 namespace ecgtwin {
 
@@ -28,10 +31,14 @@ struct CvTable {
 /// 2.0 / 1.0 / 0.5 m/s, an assumption of ecgtwin (faster along the fibre than across).
 CvTable default_cv_table();
 
-/// Reads cv.json; throws FormatError "file: tissues.NAME.fibre: ..." on a missing,
-/// non-numeric, zero or negative velocity, a wrong "units" or malformed JSON; IoError
+/// Reads cv.json over `base` (the defaults unless given): tissues given override, the
+/// others keep base's velocities, null removes one. Strict: throws FormatError
+/// "file: tissues.NAME.fibre: ..." on a missing, non-numeric, non-finite, zero or
+/// negative velocity, an unknown key or tissue (valid: those of `base` and `known`, e.g.
+/// the tag table's; the nearest is named), a wrong "units" or malformed JSON; IoError
 /// when the file cannot be read.
-CvTable read_cv_table(const std::string& path);
+CvTable read_cv_table(const std::string& path, const std::vector<std::string>& known = {},
+                      CvTable base = default_cv_table());
 void write_cv_table(const std::string& path, const CvTable& table);
 
 /// #T by 6 metrics (TetMetrics) from the tissue of each tet: NaN rows for passive tets.

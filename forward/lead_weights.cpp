@@ -37,8 +37,11 @@ json conductivities_json(const Conductivities& c) {
 
 std::vector<ElectrodeSite> read_electrode_sites(const std::string& path) {
   const json j = read_json(path);
-  if (!j.contains("electrodes") || !j["electrodes"].is_array())
-    throw FormatError(path, "expected an \"electrodes\" array");
+  const JsonNode root(path, j); // strict: a misspelt key is an error, not ignored
+  root.require_object({"units", "skin", "layout", "electrodes", "perturbation", "reference"});
+  if (root.has("units")) root.at("units").require_text();
+  for (const auto& e : root.at("electrodes").elements())
+    e.require_object({"name", "xyz", "node", "surface_node", "utc", "displacement_mm", "clipped"});
   std::vector<ElectrodeSite> out;
   for (const auto& e : j["electrodes"]) {
     ElectrodeSite s;
@@ -51,7 +54,7 @@ std::vector<ElectrodeSite> read_electrode_sites(const std::string& path) {
       s.xyz[k] = e["xyz"][k].get<double>();
     }
     if (!s.xyz.allFinite()) throw FormatError(path, "electrode " + s.name + ": non-finite position");
-    if (e.contains("node") && e["node"].is_number_integer()) s.node = e["node"].get<long>();
+    if (e.contains("node")) s.node = long(JsonNode(path, e["node"], "electrodes." + s.name + ".node").integer(-1, 1LL << 40));
     for (const auto& o : out)
       if (o.name == s.name) throw FormatError(path, "electrode " + s.name + " appears twice");
     out.push_back(s);

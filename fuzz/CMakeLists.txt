@@ -24,12 +24,17 @@ target_include_directories(fuzz_io PUBLIC "${ECGTWIN_ROOT}")
 target_compile_options(fuzz_io PUBLIC -g -O1 ${sanitizers} -fsanitize=fuzzer-no-link)
 target_link_libraries(fuzz_io PUBLIC Eigen3::Eigen ZLIB::ZLIB TBB::tbb assimp::assimp)
 
-foreach(target vtu vtp vtk opencarp msh medit assimp)
+foreach(target vtu vtp vtk opencarp msh medit assimp ply json wfdb)
   add_executable(fuzz_${target} fuzz_reader.cpp)
   target_compile_definitions(fuzz_${target} PRIVATE FUZZ_${target})
   target_link_libraries(fuzz_${target} PRIVATE fuzz_io)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer ${sanitizers})
 endforeach()
+# The JSON readers and the WFDB / ECG CSV readers, compiled into their targets only.
+target_sources(fuzz_json PRIVATE "${ECGTWIN_ROOT}/geometry/json_file.cpp" "${ECGTWIN_ROOT}/geometry/tag_table.cpp"
+  "${ECGTWIN_ROOT}/forward/conductivity.cpp")
+file(GLOB wfdb_sources "${ECGTWIN_ROOT}/analysis/wfdb*.cpp")
+target_sources(fuzz_wfdb PRIVATE ${wfdb_sources} "${ECGTWIN_ROOT}/analysis/ecg_csv.cpp" "${ECGTWIN_ROOT}/analysis/ecg.cpp")
 
 # Writes small valid files of every format (the seed corpus, with the files of tests/).
 add_executable(fuzz_seeds fuzz_seeds.cpp "${ECGTWIN_ROOT}/geometry/make_block.cpp")

@@ -5,6 +5,15 @@
 // unchecked count) is a bug.
 #include "geometry/errors.h"
 #include "geometry/io/formats.h"
+#if defined(FUZZ_json)
+#include "forward/conductivity.h"
+#include "geometry/json_file.h"
+#include "geometry/tag_table.h"
+#endif
+#if defined(FUZZ_wfdb)
+#include "analysis/ecg_csv.h"
+#include "analysis/wfdb.h"
+#endif
 
 #include <cstdint>
 #include <cstdlib>
@@ -85,12 +94,29 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 #elif defined(FUZZ_assimp)
   // Input: one byte choosing the extension, then the file.
   if (size < 1) return 0;
-  // PLY is left out: assimp 5.2's PLY importer over-allocates and reads out of bounds on
-  // malformed files (found here); read_assimp checks PLY headers first, which stops the
-  // cases found, but only our own PLY reader (to do) will make it safe to fuzz.
   static const char* ext[] = {"stl", "obj", "off"};
   const std::string p = put(std::string("in.") + ext[data[0] % 3], in.substr(1));
   guarded([&] { read_assimp(p); });
+#elif defined(FUZZ_ply)
+  // PLY, ASCII or binary: read_assimp walks the whole file (header, every row, face
+  // indices against the vertex count) before assimp's importer sees it.
+  const std::string p = put("in.ply", in);
+  guarded([&] { read_assimp(p); });
+#elif defined(FUZZ_json)
+  // The strict JSON readers: the parser (with the key path of an overflowing number),
+  // the tag table and conductivity.json.
+  const std::string p = put("in.json", in);
+  guarded([&] { ecgtwin::read_json(p); });
+  guarded([&] { ecgtwin::read_tag_table(p); });
+  guarded([&] { ecgtwin::read_conductivities(p, ecgtwin::conductivity_table("study-a"), {"myocardium", "torso"}); });
+#elif defined(FUZZ_wfdb)
+  // Input: the header, "\n@@\n", the signal file (r.dat); also read as an ECG CSV.
+  const size_t sep = in.find("\n@@\n");
+  const std::string hea = put("r.hea", in.substr(0, sep));
+  put("r.dat", sep == std::string_view::npos ? std::string_view() : in.substr(sep + 4));
+  guarded([&] { ecgtwin::analysis::read_wfdb_record(hea); });
+  const std::string csv = put("in.csv", in);
+  guarded([&] { ecgtwin::analysis::read_ecg_csv(csv); });
 #else
 #error "define FUZZ_<reader>"
 #endif

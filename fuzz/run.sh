@@ -12,7 +12,7 @@ secs=${1:-20}
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${ECGTWIN_FUZZ_BUILD:-$root/build/fuzz}
 cxx=${CXX_FUZZ:-$(command -v clang++-14 || command -v clang++)}
-targets=(vtu vtp vtk opencarp msh medit assimp)
+targets=(vtu vtp vtk opencarp msh medit assimp ply json wfdb)
 
 mkdir -p "$build"
 cmake -S "$root/fuzz" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER="$cxx" \
@@ -38,7 +38,10 @@ while IFS= read -r -d '' f; do
     *.mesh) cp "$f" "$work/seeds/medit/$name" ;;
     *.stl) { printf '\0'; cat "$f"; } >"$work/seeds/assimp/$name" ;;
     *.obj) { printf '\1'; cat "$f"; } >"$work/seeds/assimp/$name" ;;
-    *.ply) { printf '\2'; cat "$f"; } >"$work/seeds/assimp/$name" ;;
+    *.ply) { printf '\2'; cat "$f"; } >"$work/seeds/assimp/$name"; cp "$f" "$work/seeds/ply/$name" ;;
+    *.json) cp "$f" "$work/seeds/json/$name" ;;
+    *.hea) { cat "$f"; printf '\n@@\n'; head -c 4096 "${f%.*}.dat" 2>/dev/null || true; } >"$work/seeds/wfdb/$name" ;;
+    *.csv) cp "$f" "$work/seeds/wfdb/$name" ;;
     *.off) { printf '\3'; cat "$f"; } >"$work/seeds/assimp/$name" ;;
     *.pts | *.bpts)
       b=${f%.*}; x=""; kind=T
@@ -47,6 +50,12 @@ while IFS= read -r -d '' f; do
         [ -f "$b.${x}lon" ] && { printf '\n@@\n'; cat "$b.${x}lon"; }; } >"$work/seeds/opencarp/$name" ;;
   esac
 done < <(find "$root/tests" -type f -size -257k -print0)
+# Small valid inputs of the JSON and WFDB targets (the tests' own are made at run time).
+printf '{"units": "none", "myocardium": [1], "torso": [12]}' >"$work/seeds/json/tags.json"
+printf '{"units": "S/m", "tissues": {"torso": 0.2}, "heart": {"intra_long": 0.17}}' >"$work/seeds/json/cond.json"
+printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' >"$work/seeds/ply/tri.ply"
+printf 'r 1 500 4\nr.dat 16 200/mV 16 0 0 0 0 I\n\n@@\n\1\0\2\0\3\0\4\0' >"$work/seeds/wfdb/r.hea"
+printf 'time_ms,I,II\n0,0.1,0.2\n1,0.2,0.1\n' >"$work/seeds/wfdb/e.csv"
 
 failed=()
 run_one() {

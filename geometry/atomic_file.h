@@ -27,6 +27,33 @@ private:
   bool committed_ = false;
 };
 
+/// All-or-nothing outputs of one run. While an OutputStaging is alive, AtomicFile::commit()
+/// leaves its finished temporary in place and hands it over; OutputStaging::commit()
+/// renames every one onto its target, and a staging destroyed without commit() (an
+/// error) removes them all, so a failed run leaves none of its outputs and older files of
+/// the same names untouched. The CLI opens one around every verb. Thread-safe.
+class OutputStaging {
+public:
+  OutputStaging();
+  ~OutputStaging();
+  OutputStaging(const OutputStaging&) = delete;
+  OutputStaging& operator=(const OutputStaging&) = delete;
+  /// Renames every staged file onto its target; throws IoError naming the first failure.
+  void commit();
+};
+
+/// The file that holds `path`'s content for reading in this run: its staged temporary
+/// when `path` was written earlier in the same run, else `path` itself.
+std::string staged_name(const std::string& path);
+
+/// Refuses, before anything opens it, an input that does not exist or is not a regular
+/// file (a directory, FIFO, socket or device): IoError naming the file.
+void check_input_file(const std::string& path);
+
+/// Refuses an output path whose directory does not exist or that is itself a directory
+/// (IoError naming it), so that a verb can fail before its expensive work.
+void check_output_path(const std::string& path);
+
 /// Writes a file atomically through `write`, which fills the stream.
 void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 

@@ -224,6 +224,14 @@ void write_axes(const std::string& path, const CardiacAxes& a) {
 CardiacAxes read_axes(const std::string& path) {
   nlohmann::json j = read_json(path);
   if (!j.is_object()) throw FormatError(path, "axes.json must be a JSON object");
+  const JsonNode root(path, j); // strict: a misspelt key is an error, not a default
+  root.require_object({"units", "origin", "ab", "rl", "pa", "centre_of_mass", "eigenvalues", "lv_centre",
+                       "rv_centre", "heart_volume", "ab_orientation", "torso"});
+  if (root.has("torso")) root.at("torso").require_object({"frame", "convention", "RL", "PA", "SI"});
+  if (root.has("units")) root.at("units").require_text();
+  if (root.has("heart_volume")) root.at("heart_volume").number(0, 1e12);
+  if (root.has("ab_orientation")) root.at("ab_orientation").string();
+  if (root.has("torso") && root.at("torso").has("frame")) root.at("torso").at("frame").choice({"model", "pca"});
   try {
     return axes_from_json(j, path);
   } catch (const nlohmann::json::exception& e) {

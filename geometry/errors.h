@@ -30,3 +30,17 @@ struct FormatError : IoError {
 };
 
 } // namespace ecgtwin
+
+#include <vector>
+
+namespace ecgtwin {
+
+/// The name of `valid` closest to `name` (edit distance, case-insensitive), or "" when
+/// none is close enough to be a plausible typo (more than half of the name differs).
+std::string nearest_name(const std::string& name, const std::vector<std::string>& valid);
+
+/// "; nearest valid name: 'x'" when nearest_name finds one, else "; valid: a, b, c"
+/// (the first few), for the error messages that reject a name.
+std::string suggest(const std::string& name, const std::vector<std::string>& valid);
+
+} // namespace ecgtwin

@@ -45,22 +45,29 @@ std::vector<std::string> heart_tissues() {
 }
 
 TagTable read_tag_table(const std::string& path) {
-  nlohmann::json j = read_json(path);
-  if (!j.is_object()) throw FormatError(path, "a tag table must be a JSON object");
+  const nlohmann::json j = read_json(path);
+  const JsonNode root(path, j);
+  root.require_object();
   TagTable t;
-  for (const auto& [key, value] : j.items()) {
-    if (key == "units") continue;
+  std::map<int, std::string> owner; // a tag of two tissues would make name_of ambiguous
+  for (const auto& [key, value] : root.members()) {
+    if (key == "units") {
+      value.choice({"none"});
+      continue;
+    }
     std::vector<int> list;
-    if (value.is_number_integer()) {
-      list.push_back(value.get<int>());
-    } else if (value.is_array()) {
-      for (const auto& v : value) {
-        if (!v.is_number_integer())
-          throw FormatError(path, "tissue '" + key + "': tags must be integers");
-        list.push_back(v.get<int>());
-      }
+    auto take = [&](const JsonNode& v) {
+      const int tag = int(v.integer(0, 1 << 30));
+      const auto [it, fresh] = owner.emplace(tag, key);
+      if (!fresh && it->second != key) v.fail("tag " + std::to_string(tag) + " is also tissue '" + it->second + "'");
+      list.push_back(tag);
+    };
+    if (value.value().is_array()) {
+      for (const auto& v : value.elements()) take(v);
+    } else if (value.value().is_number_integer()) {
+      take(value);
     } else {
-      throw FormatError(path, "tissue '" + key + "': expected an integer or a list of integers");
+      value.fail("expected a tag number or a list of tag numbers");
     }
     t.tags[key] = list;
   }

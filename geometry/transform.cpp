@@ -241,6 +241,15 @@ void write_transform(const std::string& path, const Transform& t) {
 
 Transform read_transform(const std::string& path) {
   nlohmann::json j = read_json(path);
+  const JsonNode root(path, j); // strict: a misspelt key is an error, not a default
+  root.require_object({"units", "matrix", "convention", "steps", "inverse", "origin", "moved_origin"});
+  if (root.has("units")) root.at("units").require_text();
+  if (root.has("convention")) root.at("convention").string();
+  if (root.has("origin")) {
+    const auto xyz = root.at("origin").elements();
+    if (xyz.size() != 3) root.at("origin").fail("expected 3 numbers (mm)");
+    for (const auto& x : xyz) x.number(-1e9, 1e9);
+  }
   Transform t;
   try {
     if (!j.is_object() || !j.contains("matrix") || !j["matrix"].is_array() || j["matrix"].size() != 4)

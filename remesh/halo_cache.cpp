@@ -76,7 +76,7 @@ void write_mesh_cache(const std::string& path, const TetMesh& m, std::int64_t so
 TetMesh read_mesh_cache(const std::string& path, std::int64_t& source_bytes) {
   Reader r;
   r.path = path;
-  r.f.reset(std::fopen(path.c_str(), "rb"));
+  r.f.reset(std::fopen(staged_name(path).c_str(), "rb"));
   if (!r.f) throw IoError(path + ": cannot open: " + std::strerror(errno));
   char magic[16];
   r.get(magic, 16);

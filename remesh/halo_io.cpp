@@ -33,8 +33,8 @@ nlohmann::ordered_json write_halo(const std::string& dir, const HaloParts& p, co
   write_index_map(join(dir, "heart.eidx"), p.heart_cell_parent);
   // Binary copies for remesh (remesh/halo_cache.h), made from the VTU files as read back.
   tbb::parallel_invoke(
-      [&] { write_mesh_cache(join(dir, "outer.bin"), read_mesh(join(dir, "outer.vtu")), std::int64_t(std::filesystem::file_size(join(dir, "outer.vtu")))); },
-      [&] { write_mesh_cache(join(dir, "heart.bin"), read_mesh(join(dir, "heart.vtu")), std::int64_t(std::filesystem::file_size(join(dir, "heart.vtu")))); });
+      [&] { write_mesh_cache(join(dir, "outer.bin"), read_mesh(join(dir, "outer.vtu")), std::int64_t(std::filesystem::file_size(staged_name(join(dir, "outer.vtu"))))); },
+      [&] { write_mesh_cache(join(dir, "heart.bin"), read_mesh(join(dir, "heart.vtu")), std::int64_t(std::filesystem::file_size(staged_name(join(dir, "heart.vtu"))))); });
   nlohmann::ordered_json j;
   j["units"] = {{"length", "mm"}, {"volume", "mm^3"}, {"angle", "deg"}};
   j["centre"] = {p.ball.centre.x(), p.ball.centre.y(), p.ball.centre.z()};
@@ -96,8 +96,8 @@ HaloDir read_halo_dir(const std::string& path) {
     if (j["files"].contains(cache_key)) {
       const std::string bin = file(cache_key);
       std::error_code ec;
-      const auto bytes = std::filesystem::file_size(vtu, ec);
-      if (std::filesystem::exists(bin)) {
+      const auto bytes = std::filesystem::file_size(staged_name(vtu), ec);
+      if (std::filesystem::exists(staged_name(bin))) {
         std::int64_t source = -1;
         TetMesh m = read_mesh_cache(bin, source);
         if (!ec && source == std::int64_t(bytes)) {

@@ -12,6 +12,20 @@
 
 namespace ecgtwin::cli {
 
+namespace {
+/// A filter cut-off: 0 (no filter) or a positive finite frequency in Hz.
+CLI::Validator cut_off(const std::string& name) {
+  return CLI::Validator(
+      [name](std::string& v) {
+        char* end = nullptr;
+        const double hz = std::strtod(v.c_str(), &end);
+        if (*end != '\0' || !(hz >= 0) || !(hz < 1e6)) return name + " " + v + ": give 0 (no filter) or a cut-off in Hz > 0";
+        return std::string();
+      },
+      "", "cut-off");
+}
+} // namespace
+
 void verb_beats(CLI::App& app) {
   auto c = std::make_shared<Common>();
   auto in = std::make_shared<std::string>();
@@ -25,15 +39,17 @@ void verb_beats(CLI::App& app) {
   add_output(sub, *c, "Summary JSON (R peaks, variability, notes, warnings)", false);
   add_json(sub, *c);
   add_quiet(sub, *c);
-  sub->add_option("--mean", x->mean, "Mean beat, ECG CSV (time_ms relative to the R, mV)");
-  sub->add_option("--median", x->median, "Median beat, ECG CSV");
-  sub->add_option("--envelope", x->envelope, "Envelope CSV: time_ms,lead,min,p5,p25,median,p75,p95,max");
-  sub->add_option("--matrix", x->matrix, "Beat matrix CSV: beat,time_ms,<leads>");
-  sub->add_option("--filtered", x->filtered, "The filtered recording, ECG CSV");
+  sub->add_option("--mean", x->mean, "Mean beat, ECG CSV (time_ms relative to the R, mV)")->check(output_file());
+  sub->add_option("--median", x->median, "Median beat, ECG CSV")->check(output_file());
+  sub->add_option("--envelope", x->envelope, "Envelope CSV: time_ms,lead,min,p5,p25,median,p75,p95,max")->check(output_file());
+  sub->add_option("--matrix", x->matrix, "Beat matrix CSV: beat,time_ms,<leads>")->check(output_file());
+  sub->add_option("--filtered", x->filtered, "The filtered recording, ECG CSV")->check(output_file());
   sub->add_option("--mains", opt->filter.mains_hz, "Mains frequency of the band-stop (50, 60; 0 = none)")
       ->check(CLI::IsMember({0.0, 50.0, 60.0}))->capture_default_str();
-  sub->add_option("--highpass", opt->filter.highpass_hz, "High-pass cut-off, Hz (0 = none)")->capture_default_str();
-  sub->add_option("--lowpass", opt->filter.lowpass_hz, "Low-pass cut-off, Hz (0 = none)")->capture_default_str();
+  sub->add_option("--highpass", opt->filter.highpass_hz, "High-pass cut-off, Hz (0 = none)")
+      ->check(cut_off("--highpass"))->capture_default_str();
+  sub->add_option("--lowpass", opt->filter.lowpass_hz, "Low-pass cut-off, Hz (0 = none)")
+      ->check(cut_off("--lowpass"))->capture_default_str();
   sub->add_option("--before", opt->before_ms, "Beat window before the R, ms")->check(CLI::NonNegativeNumber)->capture_default_str();
   sub->add_option("--after", opt->after_ms, "Beat window after the R, ms")->check(CLI::NonNegativeNumber)->capture_default_str();
   sub->add_flag("--no-baseline", [opt](std::int64_t) { opt->baseline = false; },

@@ -32,7 +32,7 @@ void verb_cohort(CLI::App& app) {
   sub->add_option("--bound", a->bounds, "Half-range NAME=VALUE: tra-rl, tra-pa, tra-si (mm), rot-ab, rot-rl, rot-pa (deg), sca (0.1 = 10%)");
   add_seed(sub, *c);
   add_output(sub, *c, "Output plan.json");
-  sub->add_option("--make", a->make, "Also write a Makefile fragment (one target per variant)");
+  sub->add_option("--make", a->make, "Also write a Makefile fragment (one target per variant)")->check(output_file());
   sub->add_option("--make-dir", a->dir, "Directory of the variants in the Makefile fragment")->capture_default_str();
   sub->add_option("--heart", a->heart, "Reference heart mesh: its variants' clearances go into the plan")->check(CLI::ExistingFile);
   add_clearance_flags(sub, a->clear);

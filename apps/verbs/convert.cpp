@@ -2,6 +2,9 @@
 #include "common.h"
 #include "geometry/io/read_mesh.h"
 
+#include <iostream>
+#include <nlohmann/json.hpp>
+
 namespace ecgtwin::cli {
 namespace {
 
@@ -22,13 +25,14 @@ void verb_convert(CLI::App& app) {
   // Positional IN OUT (the one two-file form of STYLE.md). Not add_input: a missing IN must
   // be exit 3, reported by the reader, not a parse error (exit 2).
   sub->add_option("IN", a->in, "Input mesh or surface")->required();
-  sub->add_option("OUT", a->out, "Output mesh or surface; the extension picks the format")->required();
+  sub->add_option("OUT", a->out, "Output mesh or surface; the extension picks the format")->required()->check(output_file());
   sub->add_option("--units", a->units, "Unit of IN's coordinates (mm, um, cm, m); default: IN's format's own");
   sub->add_option("--out-units", a->out_units, "Unit of OUT's coordinates; default: OUT's format's own");
   sub->add_flag("--ascii", a->ascii, "Write text where the format has text and binary");
   sub->add_flag("--compress", a->compress, "zlib-compress where the format allows (VTU, VTP)");
   add_threads(sub, *c);
   add_quiet(sub, *c);
+  add_unused_shared_flags(sub, *c, false, true, true);
   sub->callback([c, a] {
     const auto threads = apply_threads(*c);
     for (const std::string* u : {&a->units, &a->out_units})
@@ -44,11 +48,15 @@ void verb_convert(CLI::App& app) {
       write_surface(a->out, s, wo);
       log(*c, "convert", "wrote " + a->out + " (" + std::to_string(s.V.rows()) + " points, " +
                              std::to_string(s.F.rows()) + " triangles)");
+      if (c->json)
+        std::cout << nlohmann::json{{"input", a->in}, {"output", a->out}, {"points", s.V.rows()}, {"triangles", s.F.rows()}}.dump(2) << '\n';
     } else {
       const TetMesh m = read_mesh(a->in, ro);
       write_mesh(a->out, m, wo);
       log(*c, "convert", "wrote " + a->out + " (" + std::to_string(m.V.rows()) + " points, " +
                              std::to_string(m.T.rows()) + " tets)");
+      if (c->json)
+        std::cout << nlohmann::json{{"input", a->in}, {"output", a->out}, {"points", m.V.rows()}, {"tets", m.T.rows()}}.dump(2) << '\n';
     }
   });
 }

@@ -31,7 +31,7 @@ void verb_eikonal(CLI::App& app) {
       ->check(CLI::ExistingFile);
   add_tags(sub, *c);
   add_output(sub, *c, "Output mesh with point data 'activation' (ms, NaN where passive)");
-  sub->add_option("--dat", *dat, "Also write activation as an openCARP .dat (-1 where none)");
+  sub->add_option("--dat", *dat, "Also write activation as an openCARP .dat (-1 where none)")->check(output_file());
   sub->add_flag("--allow-unreached", *allow, "Leave active regions no stimulus reaches as NaN instead of failing");
   sub->add_option("--scheme", *scheme, "Local update: 'factored' (default; T = T0 + u near each stimulated node) "
                                       "or 'plain' (linear interpolation of T, the scheme of fim-python)")
@@ -42,7 +42,7 @@ void verb_eikonal(CLI::App& app) {
   sub->callback([=] {
     const auto threads = apply_threads(*c);
     const TagTable tags = c->tags.empty() ? default_tag_table() : read_tag_table(c->tags);
-    const CvTable table = cv->empty() ? default_cv_table() : read_cv_table(*cv);
+    const CvTable table = cv->empty() ? default_cv_table() : read_cv_table(*cv, tissue_names(tags));
     const auto sites = read_stimuli(*stimuli);
     TetMesh mesh = read_mesh(*mesh_path);
     ActivationOptions o;

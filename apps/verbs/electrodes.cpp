@@ -36,10 +36,10 @@ void verb_electrodes(CLI::App& app) {
                 "Refuse a perturbation that moves an electrode off the closed band (default: "
                 "place it at the band end with a warning naming it)")->needs(perturb);
   sub->add_option("--manifest", out->manifest,
-                  "Manifest of the perturbed sets (default: OUTPUT_manifest.json)")->needs(perturb);
+                  "Manifest of the perturbed sets (default: OUTPUT_manifest.json)")->needs(perturb)->check(output_file());
   sub->add_option("--grid", o->grid, "Also write a body-surface grid of N x 2N skin points")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--grid-output", out->grid, "Grid JSON (default: OUTPUT_grid.json)");
+  sub->add_option("--grid-output", out->grid, "Grid JSON (default: OUTPUT_grid.json)")->check(output_file());
   add_threads(sub, *c);
   add_quiet(sub, *c);
   sub->callback([=] {

@@ -5,6 +5,7 @@
 #include "geometry/io/read_mesh.h"
 #include "geometry/submesh.h"
 
+#include <iostream>
 #include <nlohmann/json.hpp>
 
 namespace ecgtwin::cli {
@@ -23,8 +24,9 @@ void verb_extract(CLI::App& app) {
   auto c = std::make_shared<Common>();
   auto a = std::make_shared<Args>();
   auto* sub = app.add_subcommand(
-      "extract", "Extract the cells of a tag set; writes OUT, OUT-base.nod (parent point ids), "
-                 ".eidx (parent cell ids) and .json");
+      "extract", "Extract the cells of a tag set; writes OUT and, beside it with OUT's extension "
+                 "replaced, .nod (parent point ids), .eidx (parent cell ids) and .json (e.g. -o sub.vtu: "
+                 "sub.nod, sub.eidx, sub.json)");
   // Not add_input: a missing MESH must be exit 3 (reader), not a parse error (exit 2).
   sub->add_option("MESH", a->mesh, "Parent volume mesh")->required();
   auto* keep = sub->add_option("--tags-keep", a->keep, "Tags to keep (numbers or tissue names), comma-separated")
@@ -36,6 +38,7 @@ void verb_extract(CLI::App& app) {
   add_output(sub, *c, "Output submesh (.vtu, .vtk, .msh, .mesh, .elem ...)");
   add_threads(sub, *c);
   add_quiet(sub, *c);
+  add_unused_shared_flags(sub, *c, false, true, true);
   sub->callback([c, a] {
     if (a->keep.empty() && a->tissues.empty()) throw UsageError("extract: give --tags-keep or --tissues");
     const auto threads = apply_threads(*c);
@@ -61,6 +64,7 @@ void verb_extract(CLI::App& app) {
                         {"map_format", "int32 little-endian, no header (meshtool .nod/.eidx)"}};
     if (!a->tissues.empty()) j["tissues"] = a->tissues;
     write_atomically(base + ".json", [&](std::ostream& os) { os << j.dump(2) << '\n'; });
+    if (c->json) std::cout << j.dump(2) << '\n';
     log(*c, "extract", "wrote " + c->output + ": " + std::to_string(s.mesh.T.rows()) + " of " +
                            std::to_string(parent.T.rows()) + " cells, " +
                            std::to_string(s.mesh.V.rows()) + " points");

@@ -32,7 +32,7 @@ void verb_halo(CLI::App& app) {
   sub->add_option("--keep-tissues", o->keep_tissues, "Tissues (names or tags, comma-separated) that never become halo tissue; \"\" for none (default skin,fat)")->delimiter(',');
   sub->add_option("--min-wedge", o->carve.min_wedge, "Smallest halo-side angle at a halo boundary edge, deg (default 60)");
   sub->add_flag("--no-reference", *no_reference, "Do not build the reference halo mesh (Gmsh + optimiser for the unmoved heart; reference.bin) that `remesh` morphs");
-  add_output(sub, *c, "Output folder (outer.vtu, heart.vtu, index maps, reference.bin, halo.json)");
+  add_output(sub, *c, "Output folder (outer.vtu, heart.vtu, index maps, reference.bin, halo.json)", true, true);
   add_json(sub, *c);
   add_quiet(sub, *c);
   add_threads(sub, *c);

@@ -3,7 +3,26 @@
 #include "forward/lead_weights.h"
 #include "geometry/io/read_mesh.h"
 
+#include "geometry/errors.h"
+
+#include <algorithm>
+
 namespace ecgtwin::cli {
+
+namespace {
+/// A heart tet needs a fibre for its anisotropic conductivity: a zero or non-finite one is
+/// a defect of the model file (exit 3 naming it, as eikonal does), found before the solve.
+void check_heart_fibres(const TetMesh& model, const TagTable& tags, const std::string& path) {
+  const std::vector<int> heart = tags.of(std::vector<std::string>{"myocardium", "endocardium"});
+  for (Eigen::Index t = 0; t < model.T.rows(); ++t) {
+    if (!std::binary_search(heart.begin(), heart.end(), model.tag[t])) continue;
+    if (model.fibre.rows() != model.T.rows())
+      throw FormatError(path, "heart tets need fibres (cell data 'fibre') for anisotropic conductivity");
+    if (!model.fibre.row(t).allFinite() || !(model.fibre.row(t).norm() > 0))
+      throw FormatError(path, "tet " + std::to_string(t) + ": fibre is zero or not finite");
+  }
+}
+} // namespace
 
 void verb_leadfield(CLI::App& app) {
   auto c = std::make_shared<Common>();
@@ -23,7 +42,7 @@ void verb_leadfield(CLI::App& app) {
   sub->add_option("--conductivity", o->file, "conductivity.json overriding the table");
   sub->add_option("--remove-tissue", o->remove, "Give this tissue the torso conductivity (repeatable)");
   sub->add_option("--reference", o->reference, "Electrode grounded as reference (default: the first)");
-  sub->add_option("--save-conductivity", o->save_conductivity, "Also write the conductivities used (JSON)");
+  sub->add_option("--save-conductivity", o->save_conductivity, "Also write the conductivities used (JSON)")->check(output_file());
   sub->add_option("--solver", o->solver,
                   "Linear solver: cholmod (direct), amg (hypre BoomerAMG + CG), auto (amg from 100000 nodes)")
       ->check(CLI::IsMember({"auto", "cholmod", "amg"}))
@@ -39,9 +58,10 @@ void verb_leadfield(CLI::App& app) {
     const auto limit = apply_threads(*c);
     const TagTable tags = c->tags.empty() ? default_tag_table() : read_tag_table(c->tags);
     Conductivities cond = conductivity_table(o->table);
-    if (!o->file.empty()) cond = read_conductivities(o->file, cond);
+    if (!o->file.empty()) cond = read_conductivities(o->file, cond, tissue_names(tags));
     remove_tissues(cond, o->remove);
     const TetMesh model = read_mesh(o->model);
+    check_heart_fibres(model, tags, o->model);
     const auto sites = read_electrode_sites(o->electrodes);
     LeadFieldOptions lo;
     lo.reference = o->reference;

@@ -26,7 +26,7 @@ void verb_utc(CLI::App& app) {
              "z, phi and the frame as a JSON sidecar");
   add_input(sub, *input, "MODEL_OR_SKIN", "Model (.vtu, .vtk, .msh, .mesh, openCARP) or skin surface");
   add_output(sub, *c, "Output surface with point data z, phi (.vtp, .vtk, ...)");
-  sub->add_option("--frame", *frame, "Frame sidecar JSON (default: the output with extension .json)");
+  sub->add_option("--frame", *frame, "Frame sidecar JSON (default: the output with extension .json)")->check(output_file());
   sub->add_option("--si", *si, "Superior direction x,y,z in the model frame")
       ->expected(3)->delimiter(',')->capture_default_str();
   sub->add_option("--anterior", *ant, "Anterior direction x,y,z (its part perpendicular to SI is used)")

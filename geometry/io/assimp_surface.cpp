@@ -16,7 +16,10 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <cctype>
 #include <cfloat>
+#include <cstring>
+#include <vector>
 #include <cmath>
 #include <memory>
 
@@ -25,37 +28,133 @@ namespace ecgtwin::io {
 namespace {
 
 // assimp 5.2's PLY parser can spin for minutes on a header whose element count is not a
-// number (found by fuzz_assimp), so PLY headers are checked here first: "ply" magic,
-// every "element NAME COUNT" line with a decimal COUNT no larger than the file, and an
-// end_header within 64 KiB.
-void check_ply_header(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string head(65536, '\0');
-  in.read(head.data(), std::streamsize(head.size()));
-  head.resize(size_t(in.gcount()));
-  in.clear();
-  in.seekg(0, std::ios::end);
-  const unsigned long long file_size = static_cast<unsigned long long>(std::max<std::streamoff>(0, in.tellg()));
-  if (head.compare(0, 3, "ply") != 0) throw FormatError(path, 1, "not a PLY file (no 'ply' magic)");
-  std::istringstream lines(head);
-  std::string line;
-  long number = 0;
-  while (std::getline(lines, line)) {
-    ++number;
+// number, and it (or its post-processing) segfaults on a face index out of range or
+// negative, so the whole PLY file is walked here first, ASCII or binary: the header
+// ("ply", a known format, elements and typed properties, end_header within 64 KiB), then
+// every row of every element, with each face index checked against the vertex count and
+// the body checked for truncation.
+struct PlyProperty {
+  std::string name, type, count_type; ///< count_type: "" for a scalar, else a list
+};
+struct PlyElement {
+  std::string name;
+  unsigned long long count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+int ply_type_size(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+
+std::vector<PlyElement> parse_ply_header(const std::string& path, const std::string& data,
+                                         std::string& format, size_t& body) {
+  if (data.compare(0, 3, "ply") != 0) throw FormatError(path, 1, "not a PLY file (no 'ply' magic)");
+  std::vector<PlyElement> elements;
+  size_t pos = 0;
+  for (long number = 1; pos < data.size() && pos < 65536; ++number) {
+    size_t end = data.find('\n', pos);
+    if (end == std::string::npos) break;
+    std::string line = data.substr(pos, end - pos);
+    pos = end + 1;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line == "end_header") return;
     std::istringstream tok(line);
-    std::string word, name, count, extra;
+    std::string word, a, b, c, extra;
     tok >> word;
-    if (word != "element") continue;
-    if (!(tok >> name >> count) || (tok >> extra) || count.size() > 10 ||
-        count.find_first_not_of("0123456789") != std::string::npos)
-      throw FormatError(path, number, "malformed PLY element line (expected 'element NAME COUNT')");
-    // Every element takes at least one byte of the file: a larger count is a lie.
-    if (std::stoull(count) > file_size)
-      throw FormatError(path, number, "PLY element '" + name + "' count " + count + " exceeds the file size");
+    if (word == "end_header") {
+      if (format.empty()) throw FormatError(path, number, "PLY header has no format line");
+      body = pos;
+      return elements;
+    }
+    if (word == "format") {
+      tok >> format;
+      if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
+        throw FormatError(path, number, "unknown PLY format '" + format + "'");
+    } else if (word == "element") {
+      if (!(tok >> a >> b) || (tok >> extra) || b.size() > 10 || b.find_first_not_of("0123456789") != std::string::npos)
+        throw FormatError(path, number, "malformed PLY element line (expected 'element NAME COUNT')");
+      // Every row takes at least one byte of the file: a larger count is a lie.
+      if (std::stoull(b) > data.size())
+        throw FormatError(path, number, "PLY element '" + a + "' count " + b + " exceeds the file size");
+      elements.push_back({a, std::stoull(b), {}});
+    } else if (word == "property") {
+      if (elements.empty()) throw FormatError(path, number, "PLY property before any element");
+      PlyProperty p;
+      if (!(tok >> a)) throw FormatError(path, number, "malformed PLY property line");
+      if (a == "list") {
+        if (!(tok >> p.count_type >> p.type >> p.name) || !ply_type_size(p.count_type))
+          throw FormatError(path, number, "malformed PLY list property line");
+      } else if (!(tok >> p.name)) {
+        throw FormatError(path, number, "malformed PLY property line");
+      } else {
+        p.type = a;
+      }
+      if (!ply_type_size(p.type)) throw FormatError(path, number, "unknown PLY property type '" + p.type + "'");
+      elements.back().properties.push_back(p);
+    } else if (word != "comment" && word != "obj_info" && word != "ply" && !word.empty()) {
+      throw FormatError(path, number, "unknown PLY header line '" + word + "'");
+    }
   }
-  throw FormatError(path, number, "PLY header has no end_header within 64 KiB");
+  throw FormatError(path, "PLY header has no end_header within 64 KiB");
+}
+
+/// Reads one value of a PLY row at `pos` (binary: of type `type`; ASCII: a token).
+double ply_value(const std::string& path, const std::string& data, const std::string& format,
+                 const std::string& type, size_t& pos) {
+  if (format == "ascii") {
+    while (pos < data.size() && std::isspace((unsigned char)data[pos])) ++pos;
+    const size_t start = pos;
+    while (pos < data.size() && !std::isspace((unsigned char)data[pos])) ++pos;
+    if (start == pos) throw FormatError(path, "PLY body ends early (truncated?)");
+    const std::string token = data.substr(start, pos - start);
+    char* end = nullptr;
+    const double v = std::strtod(token.c_str(), &end);
+    if (*end != '\0') throw FormatError(path, "PLY body: '" + token + "' is not a number");
+    return v;
+  }
+  const int n = ply_type_size(type);
+  if (pos + size_t(n) > data.size()) throw FormatError(path, "PLY body ends early (truncated?)");
+  unsigned char b[8];
+  for (int i = 0; i < n; ++i) b[i] = (unsigned char)data[pos + size_t(format == "binary_big_endian" ? n - 1 - i : i)];
+  pos += size_t(n);
+  const bool is_signed = type[0] != 'u';
+  if (type == "float" || type == "float32") { float f; std::memcpy(&f, b, 4); return f; }
+  if (type == "double" || type == "float64") { double d; std::memcpy(&d, b, 8); return d; }
+  unsigned long long u = 0;
+  for (int i = n - 1; i >= 0; --i) u = (u << 8) | b[i];
+  if (is_signed && n < 8 && (u >> (8 * n - 1))) return double((long long)u - (1LL << (8 * n)));
+  return double(u);
+}
+
+void check_ply_body(const std::string& path, const std::string& data) {
+  std::string format;
+  size_t pos = 0;
+  const std::vector<PlyElement> elements = parse_ply_header(path, data, format, pos);
+  unsigned long long vertices = 0;
+  for (const auto& e : elements)
+    if (e.name == "vertex") vertices = e.count;
+  for (const auto& e : elements) {
+    for (unsigned long long row = 0; row < e.count; ++row)
+      for (const auto& p : e.properties) {
+        if (p.count_type.empty()) {
+          ply_value(path, data, format, p.type, pos);
+          continue;
+        }
+        const double n = ply_value(path, data, format, p.count_type, pos);
+        if (!(n >= 0) || n != std::floor(n) || n > double(data.size()))
+          throw FormatError(path, "PLY " + e.name + " " + std::to_string(row) + ": bad list length");
+        const bool indices = e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index");
+        for (long long k = 0; k < (long long)n; ++k) {
+          const double v = ply_value(path, data, format, p.type, pos);
+          if (indices && (!(v >= 0) || v >= double(vertices) || v != std::floor(v)))
+            throw FormatError(path, "face " + std::to_string(row) + ": vertex id " + std::to_string((long long)v) +
+                                        " out of range (" + std::to_string(vertices) + " vertices)");
+        }
+      }
+  }
 }
 
 } // namespace
@@ -89,7 +188,8 @@ SurfaceMesh read_off(const std::string& path) {
 
 SurfaceMesh read_assimp(const std::string& path) {
   if (extension_of(path) == "off") return read_off(path);
-  if (extension_of(path) == "ply") check_ply_header(path);
+  check_input_file(path);
+  if (extension_of(path) == "ply") check_ply_body(path, read_file(path));
   // Assimp logs through DefaultLogger only once one is created; we never create one, so
   // it stays silent and its errors reach us through GetErrorString().
   Assimp::Importer importer;

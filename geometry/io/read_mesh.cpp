@@ -39,6 +39,29 @@ std::string native_units(const std::string& path) {
   return is_opencarp(extension_of(path)) ? "um" : "mm";
 }
 
+namespace {
+
+/// "unknown volume mesh format '.xyz'", or for a name without extension that it has none.
+std::string format_word(const std::string& ext, const std::string& kind) {
+  if (ext.empty()) return "no file extension: the " + kind + " format is chosen by the extension";
+  return "unknown " + kind + " format '." + ext + "'";
+}
+
+/// Gmsh, Medit and openCARP readers refuse a tet that repeats a point (a zero-volume cell
+/// with three distinct points); so the writers of those formats refuse it too, naming it,
+/// instead of writing a file that cannot be read back.
+void check_no_repeated_points(const TetMesh& mesh, const std::string& path) {
+  for (Eigen::Index t = 0; t < mesh.T.rows(); ++t)
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b)
+        if (mesh.T(t, a) == mesh.T(t, b))
+          throw FormatError(path, "tet " + std::to_string(t) + " repeats point " + std::to_string(mesh.T(t, a)) +
+                                      "; the ." + extension_of(path) +
+                                      " reader refuses such a cell, so it is not written (use .vtu or .vtk)");
+}
+
+} // namespace
+
 bool is_volume_format(const std::string& path) {
   const std::string ext = extension_of(path);
   return ext == "vtu" || ext == "vtk" || ext == "msh" || ext == "mesh" || is_opencarp(ext);
@@ -57,8 +80,8 @@ TetMesh read_mesh(const std::string& path, const ReadOptions& options) {
   else if (ext == "msh") m = io::read_msh(path);
   else if (ext == "mesh") m = io::read_medit(path);
   else if (is_opencarp(ext)) m = io::read_opencarp(strip_extension(path), ext[0] == 'b');
-  else throw UsageError(path + ": unknown volume mesh format '." + ext +
-                        "' (use .vtu, .vtk, .msh, .mesh, .elem or .belem)");
+  else throw UsageError(path + ": " + format_word(ext, "volume mesh") +
+                        " (use .vtu, .vtk, .msh, .mesh, .elem or .belem)");
   check_shapes(m, path);
   const double s = file_scale(path, options.units);
   if (s != 1.0) m.V *= s;
@@ -76,6 +99,7 @@ void write_mesh(const std::string& path, const TetMesh& mesh, const WriteOptions
     scaled.V /= s;
     out = &scaled;
   }
+  if (is_opencarp(ext) || ext == "msh" || ext == "mesh") check_no_repeated_points(mesh, path);
   if (is_opencarp(ext)) {
     // The extension decides: .elem/.pts/.lon text, .belem/.bpts/.blon binary.
     WriteOptions o = options;
@@ -88,7 +112,7 @@ void write_mesh(const std::string& path, const TetMesh& mesh, const WriteOptions
   else if (ext == "vtk") io::write_vtk(file.stream(), *out, options);
   else if (ext == "msh") io::write_msh(file.stream(), *out, options);
   else if (ext == "mesh") io::write_medit(file.stream(), *out, options);
-  else throw UsageError(path + ": unknown volume mesh format '." + ext + "'");
+  else throw UsageError(path + ": " + format_word(ext, "volume mesh") + " (use .vtu, .vtk, .msh, .mesh, .elem or .belem)");
   file.commit();
 }
 
@@ -100,8 +124,8 @@ SurfaceMesh read_surface(const std::string& path, const ReadOptions& options) {
   else if (ext == "msh") m = io::read_msh_surface(path);
   else if (ext == "mesh") m = io::read_medit_surface(path);
   else if (is_assimp(ext)) m = io::read_assimp(path);
-  else throw UsageError(path + ": unknown surface format '." + ext +
-                        "' (use .vtp, .vtk, .stl, .obj, .ply, .off, .msh or .mesh)");
+  else throw UsageError(path + ": " + format_word(ext, "surface") +
+                        " (use .vtp, .vtk, .stl, .obj, .ply, .off, .msh or .mesh)");
   check_shapes(m, path);
   const double s = file_scale(path, options.units);
   if (s != 1.0) m.V *= s;
@@ -125,7 +149,7 @@ void write_surface(const std::string& path, const SurfaceMesh& mesh, const Write
   else if (ext == "msh") io::write_msh_surface(file.stream(), *out, options);
   else if (ext == "mesh") io::write_medit_surface(file.stream(), *out, options);
   else if (is_assimp(ext)) io::write_assimp(file.stream(), ext, *out, options);
-  else throw UsageError(path + ": unknown surface format '." + ext + "'");
+  else throw UsageError(path + ": " + format_word(ext, "surface") + " (use .vtp, .vtk, .stl, .obj, .ply, .off, .msh or .mesh)");
   file.commit();
 }
 

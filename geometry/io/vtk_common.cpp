@@ -291,7 +291,9 @@ std::string take_special(DataArrays& cd, size_t n, bool surface, Eigen::VectorXi
 FileBytes::FileBytes(const std::string& path) {
   // Mapping avoids zero-filling and copying hundreds of MB (page faults on fresh memory
   // dominate reading a big VTU otherwise).
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  const std::string source = staged_name(path);
+  if (source == path) check_input_file(path); // a FIFO or directory is refused unopened
+  const int fd = ::open(source.c_str(), O_RDONLY | O_CLOEXEC);
   struct stat st {};
   if (fd >= 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
     void* p = ::mmap(nullptr, size_t(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);

@@ -1,6 +1,6 @@
 // VTK legacy writers: "# vtk DataFile Version 4.2" (the classic count-prefixed CELLS
 // layout that every VTK since 2.0, ParaView and meshio read), ASCII or BINARY (big
-// endian). Tags are SCALARS tag int, fibres/sheets VECTORS, other arrays FIELD arrays.
+// endian). Tags are SCALARS tag int, fibres VECTORS, sheets and other arrays FIELD arrays.
 #include "geometry/io/formats.h"
 #include "geometry/io/vtk_common.h"
 
@@ -105,9 +105,12 @@ void write_vtk(std::ostream& os, const TetMesh& m, const WriteOptions& o) {
   os << "CELL_DATA " << m.T.rows() << '\n';
   put_ints(os, b, "tag", m.tag);
   put_vectors(os, b, "fibre", m.fibre);
-  put_vectors(os, b, "sheet", m.sheet);
+  // One VECTORS attribute only: VTK's legacy reader keeps just the first VECTORS of a
+  // section unless ReadAllVectors is set, so the sheet goes with the FIELD arrays, which
+  // every reader (ours, VTK, meshio) takes whole.
   DataArrays rest = m.cell_data;
   for (const char* n : {"tag", "fibre", "sheet"}) rest.erase(n);
+  if (m.sheet.rows() > 0) rest["sheet"] = m.sheet;
   put_field(os, b, rest);
   if (!m.point_data.empty()) {
     os << "POINT_DATA " << m.V.rows() << '\n';

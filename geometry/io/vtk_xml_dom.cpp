@@ -180,7 +180,16 @@ XmlDoc parse_xml(const Where& w) {
         if (p >= d.size() || d[p] != '_')
           w.fail_at(doc.appended_pos, "AppendedData does not start with '_'");
         doc.appended = p + 1;
-        return doc; // raw bytes follow: no more XML
+        // Raw bytes follow, not parsed as XML; the file must still end with the closing
+        // tags, or a file cut short (up to the data) would read as valid.
+        size_t end = d.size();
+        for (const std::string_view tag : {std::string_view("</VTKFile>"), std::string_view("</AppendedData>")}) {
+          while (end > doc.appended && is_space(d[end - 1])) --end;
+          if (end < doc.appended + tag.size() || d.substr(end - tag.size(), tag.size()) != tag)
+            w.fail_at(d.size(), "file does not end with " + std::string(tag) + " (truncated file?)");
+          end -= tag.size();
+        }
+        return doc;
       }
       if (!self_closing) open.push_back(id);
       else if (open.empty()) break;

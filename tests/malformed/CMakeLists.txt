@@ -19,3 +19,11 @@ foreach(f ${cases})
   ecgtwin_add_cli_test(NAME malformed_${fmt}_${stem} ARGS convert "${f}" ${out}
     EXIT 3 STDERR_REGEX "${base}" ABSENT ${out})
 endforeach()
+
+# The hostile-input suite (hostile.py): malformed inputs generated at run time for every
+# reader and JSON input, each checked for exit code, one stderr line naming the file, no
+# signal, no leftover output and bounded peak RSS. One test per group of readers.
+foreach(group volume surface json wfdb csv special options)
+  ecgtwin_add_python_test(NAME hostile_${group} SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/hostile.py" ARGS ${group})
+  set_tests_properties(hostile_${group} PROPERTIES TIMEOUT 900 LABELS hostile)
+endforeach()

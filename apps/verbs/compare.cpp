@@ -26,8 +26,8 @@ void verb_compare(CLI::App& app) {
   add_quiet(sub, *c);
   sub->add_option("--qrs-window", *qrs, "QRS window FROM,TO in ms (R and S peaks)")->expected(2)->delimiter(',')
       ->capture_default_str();
-  sub->add_option("--t-window", *tw, "T window FROM,TO in ms (T peak)")->expected(2)->delimiter(',')
-      ->capture_default_str();
+  sub->add_option("--t-window", *tw, "T window FROM,TO in ms (T peak); default from 150 ms to the end of the beat")
+      ->expected(2)->delimiter(',');
   sub->callback([c, ref, variants, opt, qrs, tw] {
     analysis::CompareOptions o = *opt;
     o.qrs_from_ms = (*qrs)[0];

@@ -46,16 +46,19 @@ void verb_ecg(CLI::App& app) {
     const auto limit = apply_threads(*c);
     if (!(o->ecg.duration_ms > 0) || !std::isfinite(o->ecg.duration_ms) || !(o->ecg.dt_ms > 0) || !std::isfinite(o->ecg.dt_ms))
       throw UsageError("--duration and --dt must be positive finite numbers of ms");
-    const LeadWeights lw = read_lead_weights(o->weights);
     const double samples = std::floor(o->ecg.duration_ms / o->ecg.dt_ms) + 1;
     const double threads = c->threads > 0 ? c->threads : tbb::info::default_concurrency();
-    const double need = ecg_memory_bytes(samples, double(lw.W.rows()), threads);
-    if (!(need <= *max_gb * 1e9)) {
+    auto refuse_above_limit = [&](double electrodes) {
+      const double need = ecg_memory_bytes(samples, electrodes, threads);
+      if (need <= *max_gb * 1e9) return;
       char line[256];
-      std::snprintf(line, sizeof line, "--duration %g ms at --dt %g ms (%.0f samples, %ld electrodes) needs about %.1f GB of memory, above --max-memory %g GB",
-                    o->ecg.duration_ms, o->ecg.dt_ms, samples, long(lw.W.rows()), need / 1e9, *max_gb);
+      std::snprintf(line, sizeof line, "--duration %g ms at --dt %g ms (%.0f samples, %.0f electrodes) needs about %.1f GB of memory, above --max-memory %g GB",
+                    o->ecg.duration_ms, o->ecg.dt_ms, samples, electrodes, need / 1e9, *max_gb);
       throw UsageError(line);
-    }
+    };
+    refuse_above_limit(9); // a 12-lead ECG needs at least 9 electrodes: refuse before reading anything
+    const LeadWeights lw = read_lead_weights(o->weights);
+    refuse_above_limit(double(lw.W.rows()));
     const ApTemplate ap = o->ap.empty() ? ApTemplate{} : read_ap_template(o->ap);
     const Eigen::VectorXd T = read_model_activation(o->activation, o->map, lw);
     const analysis::Ecg e = simulate_ecg(lw, T, ap, o->ecg);

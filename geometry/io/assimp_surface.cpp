@@ -18,6 +18,7 @@
 
 #include <cctype>
 #include <cfloat>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 #include <cmath>
@@ -129,6 +130,26 @@ double ply_value(const std::string& path, const std::string& data, const std::st
   return double(u);
 }
 
+// assimp reads a truncated STL as the triangles it got: an ASCII STL must end with its
+// "endsolid" line and a binary one must hold exactly the 50 bytes per triangle its header
+// counts.
+void check_stl_size(const std::string& path, const std::string& data) {
+  const bool ascii = data.compare(0, 5, "solid") == 0 && data.find("facet", 5) != std::string::npos;
+  if (ascii) {
+    size_t end = data.find_last_not_of(" \t\r\n");
+    const size_t line = end == std::string::npos ? 0 : data.find_last_of('\n', end);
+    const std::string last = data.substr(line == std::string::npos ? 0 : line + 1);
+    if (last.compare(0, 8, "endsolid") != 0) throw FormatError(path, "ASCII STL does not end with 'endsolid' (truncated file?)");
+    return;
+  }
+  if (data.size() < 84) throw FormatError(path, "binary STL shorter than its 84-byte header");
+  std::uint32_t n = 0;
+  std::memcpy(&n, data.data() + 80, 4);
+  if (data.size() != 84 + 50ull * n)
+    throw FormatError(path, "binary STL of " + std::to_string(data.size()) + " bytes, its header counts " + std::to_string(n) +
+                                " triangles (" + std::to_string(84 + 50ull * n) + " bytes)");
+}
+
 void check_ply_body(const std::string& path, const std::string& data) {
   std::string format;
   size_t pos = 0;
@@ -190,6 +211,7 @@ SurfaceMesh read_assimp(const std::string& path) {
   if (extension_of(path) == "off") return read_off(path);
   check_input_file(path);
   if (extension_of(path) == "ply") check_ply_body(path, read_file(path));
+  if (extension_of(path) == "stl") check_stl_size(path, read_file(path));
   // Assimp logs through DefaultLogger only once one is created; we never create one, so
   // it stays silent and its errors reach us through GetErrorString().
   Assimp::Importer importer;

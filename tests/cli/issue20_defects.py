@@ -46,12 +46,17 @@ def setup(work):
         json.dump(v, open(os.path.join(work, k), "w"))
     for k, v in hostile.surface_files().items():
         open(os.path.join(work, k), "wb").write(v)
-    # A synthetic 3-lead ECG: R spikes every 800 ms on a slow baseline, 500 Hz, 10 s.
+    open(os.path.join(work, "torso.obj"), "wb").write(hostile.ellipsoid_obj())
+    # A synthetic 3-lead ECG: R spikes every 800 ms on a slow baseline with a little noise
+    # (no two samples equal by accident), 500 Hz, 10 s.
+    rnd = random.Random(20)
     rows = []
     for i in range(5000):
         t = i * 2.0
         r = sum(math.exp(-((t - 400 - 800 * k) / 12.0) ** 2) for k in range(13))
-        rows.append((t, 1.2 * r + 0.05 * math.sin(t / 300), 0.9 * r, -0.3 * r))
+        noise = [rnd.gauss(0, 0.004) for _ in range(3)]
+        rows.append((t, 1.2 * r + 0.05 * math.sin(t / 300) + noise[0], 0.9 * r + 0.03 * math.sin(t / 170) + noise[1],
+                     -0.3 * r + 0.02 * math.cos(t / 230) + noise[2]))
     open(os.path.join(work, "ecg.csv"), "w").write(
         "time_ms,I,II,III\n" + "".join("%g,%.5f,%.5f,%.5f\n" % row for row in rows))
 
@@ -99,10 +104,19 @@ def leftovers(w):
     none_left("beats --mean nodir/: exit 3, summary not written",
               ["beats", "ecg.csv", "-o", "b.json", "--mean", "nodir/m.csv"], ["b.json"])
     none_left("utc --frame nodir/: exit 3, surface not written",
-              ["utc", "s.obj", "-o", "u.vtp", "--frame", "nodir/f.json"], ["u.vtp"])
+              ["utc", "torso.obj", "-o", "u.vtp", "--frame", "nodir/f.json"], ["u.vtp"])
+    rc, _, err = run(["utc", "torso.obj", "-o", "skin.vtp", "-q"], w)
+    check("utc of the ellipsoid torso runs", rc == 0, err.strip()[:200])
     none_left("electrodes --perturb --manifest nodir/: exit 3, no set written",
-              ["electrodes", "s.obj", "--frame", "frame.json", "-o", "el.json", "--perturb", "--manifest",
-               "nodir/m.json"], ["el.json"])
+              ["electrodes", "skin.vtp", "-o", "el.json", "--perturb", "--manifest", "nodir/m.json"],
+              ["el.json"] + ["el_%s.json" % k for k in ("p1", "p2", "p3", "p4", "p5", "p6")])
+    before = set(os.listdir(w))
+    rc, _, err = run(["electrodes", "skin.vtp", "-o", "el.json", "--perturb", "-q"], w)
+    made = sorted(set(os.listdir(w)) - before)
+    check("electrodes --perturb writes its sets and manifest", rc == 0 and "el.json" in made and len(made) >= 3,
+          "exit %d, made %s: %s" % (rc, made, err.strip()[:200]))
+    for f in made:
+        os.remove(os.path.join(w, f))
     # A late failure (no up-front check can see it): sub.nod is a directory. The staging
     # refuses before renaming anything, so sub.vtu and sub.eidx are not left.
     os.makedirs(os.path.join(w, "sub.nod"), exist_ok=True)
@@ -114,7 +128,7 @@ def leftovers(w):
     os.makedirs(os.path.join(w, "sub.eidx"), exist_ok=True)
     rc, _, _ = run(["extract", "model.vtu", "--tissues", "myocardium", "-o", "sub.vtu", "-q"], w)
     check("a failed extract leaves the older sub.vtu untouched",
-          rc == 3 and open(os.path.join(w, "sub.vtu")).read() == "old" and not os.path.exists(os.path.join(w, "sub.nod")),
+          rc == 3 and open(os.path.join(w, "sub.vtu"), "rb").read() == b"old" and not os.path.exists(os.path.join(w, "sub.nod")),
           "exit %d" % rc)
     shutil.rmtree(os.path.join(w, "sub.eidx"))
     os.remove(os.path.join(w, "sub.vtu"))
@@ -241,12 +255,12 @@ def unreadable_writes(w):
     run(["convert", "model.vtu", "bin.vtu", "-q"], w)
     data = open(os.path.join(w, "bin.vtu"), "rb").read()
     bad = []
-    for cut in range(1, 31):
+    for cut in range(2, 31):  # 1 byte is only the final newline: the file is still whole
         open(os.path.join(w, "cut.vtu"), "wb").write(data[:-cut])
         rc, _, err = run(["info", "cut.vtu", "-q"], w)
         if rc != 3 or not one_line_naming(err, "cut.vtu"):
             bad.append(cut)
-    check("VTU cut by 1..30 bytes: exit 3 every time", not bad, "accepted cuts: %s" % bad)
+    check("VTU cut by 2..30 bytes (into its closing tags): exit 3 every time", not bad, "accepted cuts: %s" % bad)
 
 
 def bounded_memory(w):

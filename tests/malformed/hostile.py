@@ -44,9 +44,41 @@ def lattice_mesh(n=4):
                 c = [idx(i + (b >> 2 & 1), j + (b >> 1 & 1), k + (b & 1)) for b in range(8)]
                 inner = 0 < i < n - 1 and 0 < j < n - 1 and 0 < k < n - 1
                 for t in kuhn:
-                    tets.append([c[v] for v in t])
+                    tet = [c[v] for v in t]
+                    if signed_volume(pts, tet) < 0:  # positive orientation, as VTK expects
+                        tet[2], tet[3] = tet[3], tet[2]
+                    tets.append(tet)
                     tags.append(1 if inner else 12)
     return pts, tets, tags
+
+
+def signed_volume(pts, tet):
+    a, b, c, d = (pts[i] for i in tet)
+    u, v, w = ([q[k] - a[k] for k in range(3)] for q in (b, c, d))
+    return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+            u[2] * (v[0] * w[1] - v[1] * w[0])) / 6
+
+
+def ellipsoid_obj(rx=150.0, ry=100.0, rz=300.0, rings=24, segments=48):
+    """A closed UV ellipsoid (a torso stand-in for utc/electrodes), outward triangles, OBJ."""
+    import math
+    v = [(0.0, 0.0, -rz)]
+    for i in range(1, rings):
+        th = math.pi * i / rings
+        for j in range(segments):
+            ph = 2 * math.pi * j / segments
+            v.append((rx * math.sin(th) * math.cos(ph), ry * math.sin(th) * math.sin(ph), -rz * math.cos(th)))
+    v.append((0.0, 0.0, rz))
+    ring = lambda i, j: 1 + (i - 1) * segments + j % segments
+    f = [(0, ring(1, j + 1), ring(1, j)) for j in range(segments)]
+    for i in range(1, rings - 1):
+        for j in range(segments):
+            a, b, c, d = ring(i, j), ring(i, j + 1), ring(i + 1, j), ring(i + 1, j + 1)
+            f += [(a, b, d), (a, d, c)]
+    top = len(v) - 1
+    f += [(top, ring(rings - 1, j), ring(rings - 1, j + 1)) for j in range(segments)]
+    return ("".join("v %.6f %.6f %.6f\n" % p for p in v) +
+            "".join("f %d %d %d\n" % (a + 1, b + 1, c + 1) for a, b, c in f)).encode()
 
 
 def vtu_text(pts, tets, tags):
@@ -110,7 +142,7 @@ def surface_files():
             "s.stl": stl.encode(), "sb.stl": stl_b}
 
 
-STANDARD = ["RA", "LA", "LL", "V1", "V2", "V3", "V4", "V5", "V6"]
+STANDARD = ["R", "L", "F", "V1", "V2", "V3", "V4", "V5", "V6"]
 
 
 def base_jsons(pts):
@@ -146,6 +178,9 @@ class Case:
         self.group, self.reader, self.name = group, reader, name
         self.files, self.args, self.exit_code = files, args, exit_code
         self.named = named          # text the one stderr line must contain
+        # A few flipped bytes may leave a file valid (binary coordinates, STL normals): such
+        # a case may also succeed, and then its output is expected, not a leftover.
+        self.may_succeed = "_flip" in name
         self.outputs = list(outputs)  # outputs to pre-create (older files) and check untouched
 
 
@@ -203,14 +238,14 @@ def volume_cases(work):
         t = text[:conn_at] + rep + text[conn_at + 1:]
         cases.append(Case("volume", "vtu", "vtu_" + label, {"t.vtu": t.encode()}, ["convert", "t.vtu", "out.vtu"],
                           named="t.vtu", outputs=["out.vtu"]))
-    for label, a, b in (("pt_nan", ">\n0 0 0", ">\nnan 0 0"), ("pt_inf", ">\n0 0 0", ">\n1e999 0 0"),
+    for label, a, b in (("pt_nan", ">\n0.0 0.0 0.0", ">\nnan 0.0 0.0"), ("pt_inf", ">\n0.0 0.0 0.0", ">\n1e999 0.0 0.0"),
                         ("count_huge", 'NumberOfCells="%d"' % len(tets), 'NumberOfCells="99999999999"'),
                         ("count_neg", 'NumberOfCells="%d"' % len(tets), 'NumberOfCells="-1"'),
                         ("no_close", "</VTKFile>\n", ""), ("type_hex", ">\n10 ", ">\n12 ")):
         cases.append(Case("volume", "vtu", "vtu_" + label, {"t.vtu": text.replace(a, b, 1).encode()},
                           ["convert", "t.vtu", "out.vtu"], named="t.vtu", outputs=["out.vtu"]))
     binv = made["bin.vtu"]
-    for cut in (1, 5, 11, 17, 30):  # the closing tags of a VTU with appended data
+    for cut in (2, 5, 11, 17, 30):  # the closing tags of a VTU with appended data (1 = the newline only)
         cases.append(Case("volume", "vtu", "vtu_appended_cut%d" % cut, {"t.vtu": binv[:-cut]},
                           ["convert", "t.vtu", "out.vtu"], named="t.vtu", outputs=["out.vtu"]))
     for fname in ("a.msh", "m.mesh", "a.vtk", "o.elem"):
@@ -443,7 +478,7 @@ def special_cases(work):
     model = vtu_text(pts, tets, tags).encode()
     cases = []
     targets = [
-        ("info", ["info", "X"]), ("convert", ["convert", "X", "out.vtu"]), ("convert-surface", ["convert", "X.obj", "out.vtp"]),
+        ("info", ["info", "X.vtu"]), ("convert", ["convert", "X.vtu", "out.vtu"]), ("convert-surface", ["convert", "X.obj", "out.vtp"]),
         ("tags", ["tags", "--tags", "X", "-o", "t.json"]), ("beats", ["beats", "X.hea"]),
         ("leadfield-electrodes", ["leadfield", "m.vtu", "--electrodes", "X", "-o", "lf.json"]),
         ("leadfield-conductivity", ["leadfield", "m.vtu", "--electrodes", "X", "--conductivity", "X", "-o", "lf.json"]),
@@ -524,6 +559,9 @@ def run(case, root):
         return ["timeout after %d s" % TIMEOUT_S], 0, None
     rc = proc.returncode
     problems = []
+    if rc == 0 and case.may_succeed:
+        shutil.rmtree(work, ignore_errors=True)
+        return [], rc, ""
     lines = [l for l in err.decode(errors="replace").split("\n") if l]
     if rc < 0:
         problems.append("killed by signal %d" % -rc)

@@ -224,6 +224,12 @@ void write_axes(const std::string& path, const CardiacAxes& a) {
 CardiacAxes read_axes(const std::string& path) {
   nlohmann::json j = read_json(path);
   if (!j.is_object()) throw FormatError(path, "axes.json must be a JSON object");
+  CardiacAxes axes;
+  try {
+    axes = axes_from_json(j, path); // first: a missing key is the likelier mistake (another file)
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError(path, std::string("unexpected value: ") + e.what());
+  }
   const JsonNode root(path, j); // strict: a misspelt key is an error, not a default
   root.require_object({"units", "origin", "ab", "rl", "pa", "centre_of_mass", "eigenvalues", "lv_centre",
                        "rv_centre", "heart_volume", "ab_orientation", "torso"});
@@ -232,11 +238,7 @@ CardiacAxes read_axes(const std::string& path) {
   if (root.has("heart_volume")) root.at("heart_volume").number(0, 1e12);
   if (root.has("ab_orientation")) root.at("ab_orientation").string();
   if (root.has("torso") && root.at("torso").has("frame")) root.at("torso").at("frame").choice({"model", "pca"});
-  try {
-    return axes_from_json(j, path);
-  } catch (const nlohmann::json::exception& e) {
-    throw FormatError(path, std::string("unexpected value: ") + e.what());
-  }
+  return axes;
 }
 
 namespace {

@@ -116,7 +116,8 @@ double JsonNode::number(double lo, double hi, bool lo_open) const {
   if (!std::isfinite(x)) fail("not a finite number");
   if (x < lo || x > hi || (lo_open && x == lo)) {
     char range[96];
-    std::snprintf(range, sizeof range, "%s %g", lo_open ? ">" : ">=", lo);
+    if (lo_open && lo == 0) std::snprintf(range, sizeof range, "positive");
+    else std::snprintf(range, sizeof range, "%s %g", lo_open ? ">" : ">=", lo);
     std::string msg = "value " + value_->dump() + " out of range (must be " + range;
     if (hi < 1e300) {
       char top[48];

@@ -56,10 +56,11 @@ TagTable read_tag_table(const std::string& path) {
       continue;
     }
     std::vector<int> list;
+    const std::string tissue = key; // a structured binding cannot be captured (C++17)
     auto take = [&](const JsonNode& v) {
       const int tag = int(v.integer(0, 1 << 30));
-      const auto [it, fresh] = owner.emplace(tag, key);
-      if (!fresh && it->second != key) v.fail("tag " + std::to_string(tag) + " is also tissue '" + it->second + "'");
+      const auto [it, fresh] = owner.emplace(tag, tissue);
+      if (!fresh && it->second != tissue) v.fail("tag " + std::to_string(tag) + " is also tissue '" + it->second + "'");
       list.push_back(tag);
     };
     if (value.value().is_array()) {
@@ -69,7 +70,7 @@ TagTable read_tag_table(const std::string& path) {
     } else {
       value.fail("expected a tag number or a list of tag numbers");
     }
-    t.tags[key] = list;
+    t.tags[tissue] = list;
   }
   return t;
 }

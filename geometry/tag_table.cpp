@@ -45,24 +45,32 @@ std::vector<std::string> heart_tissues() {
 }
 
 TagTable read_tag_table(const std::string& path) {
-  nlohmann::json j = read_json(path);
-  if (!j.is_object()) throw FormatError(path, "a tag table must be a JSON object");
+  const nlohmann::json j = read_json(path);
+  const JsonNode root(path, j);
+  root.require_object();
   TagTable t;
-  for (const auto& [key, value] : j.items()) {
-    if (key == "units") continue;
-    std::vector<int> list;
-    if (value.is_number_integer()) {
-      list.push_back(value.get<int>());
-    } else if (value.is_array()) {
-      for (const auto& v : value) {
-        if (!v.is_number_integer())
-          throw FormatError(path, "tissue '" + key + "': tags must be integers");
-        list.push_back(v.get<int>());
-      }
-    } else {
-      throw FormatError(path, "tissue '" + key + "': expected an integer or a list of integers");
+  std::map<int, std::string> owner; // a tag of two tissues would make name_of ambiguous
+  for (const auto& [key, value] : root.members()) {
+    if (key == "units") {
+      value.choice({"none"});
+      continue;
     }
-    t.tags[key] = list;
+    std::vector<int> list;
+    const std::string tissue = key; // a structured binding cannot be captured (C++17)
+    auto take = [&](const JsonNode& v) {
+      const int tag = int(v.integer(0, 1 << 30));
+      const auto [it, fresh] = owner.emplace(tag, tissue);
+      if (!fresh && it->second != tissue) v.fail("tag " + std::to_string(tag) + " is also tissue '" + it->second + "'");
+      list.push_back(tag);
+    };
+    if (value.value().is_array()) {
+      for (const auto& v : value.elements()) take(v);
+    } else if (value.value().is_number_integer()) {
+      take(value);
+    } else {
+      value.fail("expected a tag number or a list of tag numbers");
+    }
+    t.tags[tissue] = list;
   }
   return t;
 }

@@ -29,7 +29,8 @@ def chain(model, out, tags=()):
     run("utc", model, *tags, "-o", f"{out}/utc.vtp", "-q")
     run("electrodes", f"{out}/utc.vtp", "-o", f"{out}/el.json", "-q")
     run("leadfield", model, *tags, "--electrodes", f"{out}/el.json", "-o", f"{out}/lf.json", "-q")
-    run("ecg", "--weights", f"{out}/lf.json", "--activation", f"{out}/act.vtu", "-o", f"{out}/ecg.csv", "-q")
+    run("ecg", "--weights", f"{out}/lf.json", "--activation", f"{out}/act.vtu", "--ap", "ap_flat.json",
+        "-o", f"{out}/ecg.csv", "-q")
     with open(f"{out}/ecg.csv") as f:
         rows = list(csv.reader(f))
     return rows[0], [[float(v) for v in r] for r in rows[1:]]
@@ -62,6 +63,10 @@ for name, numbers in default.items():
 with open("own_tags.json", "w") as f:
     json.dump(own_tags, f)
 
+# openCARP files carry no point data, so no transmural coordinate: the AP model's
+# transmural gradient is set to 0 (docs/howto-own-model.md, step 5), for both chains.
+with open("ap_flat.json", "w") as f:
+    json.dump({"units": {"transmural_ms": "ms"}, "transmural_ms": 0}, f)
 header_ref, ref = chain(tiny, "reference")
 header_own, own = chain("own.elem", "own", ("--tags", "own_tags.json"))
 assert header_ref == header_own and len(ref) == len(own), (header_ref, header_own)
@@ -79,3 +84,9 @@ p = run("leadfield", "own.elem", "--tags", "missing_tags.json", "--electrodes", 
 assert "tag 149" in p.stderr, p.stderr
 assert len(p.stderr.strip().splitlines()) == 1 and not os.path.exists("missing_lf.json"), p.stderr
 print(f"own model (openCARP, own tags): ECG within {worst:.2e} mV of the reference (peak {peak:.3f} mV)")
+
+# Without the ap.json the own model's ECG is refused (no transmural coordinate), one line.
+p = run("ecg", "--weights", "own/lf.json", "--activation", "own/act.vtu", "-o", "own_default.csv", "-q",
+        expect=1)
+assert "transmural" in p.stderr and len(p.stderr.strip().splitlines()) == 1, p.stderr
+assert not os.path.exists("own_default.csv")

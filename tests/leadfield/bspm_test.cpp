@@ -149,10 +149,10 @@ TEST(Bspm, AmgMapsEqualCholmodMaps) {
   o.times_ms = {12, 35, 70, 250};
   o.extrema = {parse_lead_extremum("II:max")};
   o.solver.kind = SolverKind::cholmod;
-  const BodySurfacePotentials direct = body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, ApTemplate{}, o);
+  const BodySurfacePotentials direct = body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, flat_ap(), o);
   o.solver.kind = SolverKind::amg;
   o.solver.rel_tol = 1e-10;
-  const BodySurfacePotentials amg = body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, ApTemplate{}, o);
+  const BodySurfacePotentials amg = body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, flat_ap(), o);
   EXPECT_EQ(direct.solver, "cholmod");
   EXPECT_EQ(amg.solver, "amg");
   ASSERT_EQ(amg.maps.rows(), direct.maps.rows());
@@ -164,5 +164,5 @@ TEST(Bspm, AmgMapsEqualCholmodMaps) {
   // A memory limit below the factor's size refuses the direct solver up front.
   o.solver.kind = SolverKind::cholmod;
   o.solver.memory_limit_bytes = 1e3;
-  EXPECT_THROW(body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, ApTemplate{}, o), AlgorithmError);
+  EXPECT_THROW(body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, flat_ap(), o), AlgorithmError);
 }

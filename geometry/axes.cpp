@@ -466,6 +466,26 @@ void write_axes(const std::string& path, const CardiacAxes& a) {
   write_atomically(path, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
 }
 
+namespace {
+// The long-axis record that compute_axes writes (informative: read back only to check it).
+void check_long_axis_record(const JsonNode& root) {
+  const std::vector<std::string> names = {"pca", "base_normal", "lv_cavity", "apex_base"};
+  if (root.has("long_axis")) root.at("long_axis").choice(names);
+  if (root.has("long_axis_rule")) root.at("long_axis_rule").string();
+  if (root.has("base_openings_area")) root.at("base_openings_area").number(0, 1e12);
+  if (root.has("candidate_angles_deg"))
+    for (const auto& [pair, angle] : root.at("candidate_angles_deg").members()) angle.number(0, 180);
+  if (!root.has("long_axis_candidates")) return;
+  for (const JsonNode& c : root.at("long_axis_candidates").elements()) {
+    c.require_object({"name", "valid", "note", "axis", "angle_to_ab_deg"});
+    if (c.has("name")) c.at("name").choice(names);
+    if (c.has("valid")) c.at("valid").boolean();
+    if (c.has("note")) c.at("note").string();
+    if (c.has("angle_to_ab_deg")) c.at("angle_to_ab_deg").number(0, 180);
+  }
+}
+} // namespace
+
 CardiacAxes read_axes(const std::string& path) {
   nlohmann::json j = read_json(path);
   if (!j.is_object()) throw FormatError(path, "axes.json must be a JSON object");
@@ -477,12 +497,14 @@ CardiacAxes read_axes(const std::string& path) {
   }
   const JsonNode root(path, j); // strict: a misspelt key is an error, not a default
   root.require_object({"units", "origin", "ab", "rl", "pa", "centre_of_mass", "eigenvalues", "lv_centre",
-                       "rv_centre", "heart_volume", "ab_orientation", "torso"});
+                       "rv_centre", "heart_volume", "ab_orientation", "torso", "long_axis", "long_axis_rule",
+                       "base_openings_area", "long_axis_candidates", "candidate_angles_deg"});
   if (root.has("torso")) root.at("torso").require_object({"frame", "convention", "RL", "PA", "SI"});
   if (root.has("units")) root.at("units").require_text();
   if (root.has("heart_volume")) root.at("heart_volume").number(0, 1e12);
   if (root.has("ab_orientation")) root.at("ab_orientation").string();
   if (root.has("torso") && root.at("torso").has("frame")) root.at("torso").at("frame").choice({"model", "pca"});
+  check_long_axis_record(root);
   return axes;
 }
 

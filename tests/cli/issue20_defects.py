@@ -266,13 +266,18 @@ def unreadable_writes(w):
 def bounded_memory(w):
     run(["leadfield", "model.vtu", "--electrodes", "electrodes.json", "-o", "lf.json", "-q"], w)
     run(["eikonal", "model.vtu", "--stimuli", "stimuli.json", "-o", "act.vtu", "-q"], w)
+    # This model has no transmural coordinate: the AP model without its transmural gradient.
+    with open(os.path.join(w, "ap_flat.json"), "w") as f:
+        f.write('{"units": {"transmural_ms": "ms"}, "transmural_ms": 0}')
     for d in ("1e6", "1e7"):
         start = time.time()
-        rc, _, err = run(["ecg", "--weights", "lf.json", "--activation", "act.vtu", "--duration", d, "-o", "e.csv"], w)
+        rc, _, err = run(["ecg", "--weights", "lf.json", "--activation", "act.vtu", "--ap", "ap_flat.json", "--duration", d,
+                          "-o", "e.csv"], w)
         check("ecg --duration %s refused up front with the estimate" % d,
               rc == 2 and one_line_naming(err, "GB") and time.time() - start < 30 and not os.path.exists(os.path.join(w, "e.csv")),
               "exit %d in %.1f s: %s" % (rc, time.time() - start, err.strip()[:200]))
-    rc, _, err = run(["ecg", "--weights", "lf.json", "--activation", "act.vtu", "--duration", "600", "-o", "e.csv", "-q"], w)
+    rc, _, err = run(["ecg", "--weights", "lf.json", "--activation", "act.vtu", "--ap", "ap_flat.json", "--duration", "600",
+                      "-o", "e.csv", "-q"], w)
     check("ecg --duration 600 still runs", rc == 0 and os.path.exists(os.path.join(w, "e.csv")), err.strip()[:200])
 
 

@@ -63,6 +63,9 @@ run_one() {
   # libassimp.so itself leaks on some malformed files, PLY ones included (LeakSanitizer stacks end inside
   # it, not in ecgtwin); leaks are checked in every other target.
   [ "$t" = assimp ] || [ "$t" = ply ] && leaks=0
+  # ASAN_OPTIONS too: libFuzzer's -detect_leaks covers the inputs, LeakSanitizer's own check
+  # at exit is ASan's.
+  ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=$leaks" \
   "$build/fuzz_$t" "$work/corpus/$t" "$work/seeds/$t" -max_total_time="$secs" -timeout=10 \
     -seed="${ECGTWIN_FUZZ_SEED:-1}" -detect_leaks="$leaks" \
     -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \

@@ -1,5 +1,6 @@
 #include "forward/eikonal_verification.h"
 #include "geometry/make_block.h"
+#include "geometry/tag_table.h"
 
 #include <cmath>
 #include <limits>
@@ -202,6 +203,22 @@ FrontsScore fronts_score(const FrontsCase& c, const FrontsExact& e, const Eigen:
   for (auto& b : s.bands)
     if (b.count > 0) b.mean_rel /= double(b.count);
   return s;
+}
+
+Activation activate_fronts_case(const FrontsCase& c, const std::vector<int>& which, bool factored) {
+  CvTable cv;
+  cv.tissues["myocardium"] = {c.vf, c.vs, c.vn};
+  std::vector<StimulusSite> sites;
+  for (int k : which) {
+    StimulusSite s;
+    s.name = "s" + std::to_string(k);
+    s.onset_ms = c.onsets[size_t(k)];
+    s.nodes = {c.nodes[size_t(k)]};
+    sites.push_back(s);
+  }
+  ActivationOptions o;
+  o.factored = factored;
+  return compute_activation(c.mesh, default_tag_table(), cv, sites, o);
 }
 
 } // namespace ecgtwin

@@ -2,6 +2,7 @@
 /// The exact solution used to verify the Eikonal solver: a point source in a homogeneous
 /// anisotropic medium, T(x) = sqrt((x−x₀)ᵀ D⁻¹ (x−x₀)), and its error statistics by
 /// distance band. Shared by tests/eikonal and bench/eikonal so both score the same way.
+#include "forward/eikonal_activation.h"
 #include "forward/eikonal.h"
 
 #include <vector>
@@ -92,5 +93,9 @@ struct FrontsScore {
   std::vector<BandError> bands;
 };
 FrontsScore fronts_score(const FrontsCase& c, const FrontsExact& e, const Eigen::VectorXd& computed);
+
+/// The solver's activation of a case from the stimuli `which` (indices into c.nodes), each
+/// a node site of its own onset; `factored` picks the scheme.
+Activation activate_fronts_case(const FrontsCase& c, const std::vector<int>& which, bool factored);
 
 } // namespace ecgtwin

@@ -14,19 +14,7 @@ namespace ecgtwin {
 namespace {
 
 Eigen::VectorXd activate(const FrontsCase& c, const std::vector<int>& which, bool factored) {
-  CvTable cv;
-  cv.tissues["myocardium"] = {c.vf, c.vs, c.vn};
-  std::vector<StimulusSite> sites;
-  for (int k : which) {
-    StimulusSite s;
-    s.name = "s" + std::to_string(k);
-    s.onset_ms = c.onsets[k];
-    s.nodes = {c.nodes[k]};
-    sites.push_back(s);
-  }
-  ActivationOptions o;
-  o.factored = factored;
-  return compute_activation(c.mesh, default_tag_table(), cv, sites, o).time;
+  return activate_fronts_case(c, which, factored).time;
 }
 
 struct Level {

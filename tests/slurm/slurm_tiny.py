@@ -3,7 +3,7 @@ run twice: locally (`snakemake --cores 2`) and through pipelines/profiles/slurm 
 one-node SLURM cluster started here (munged, slurmctld, slurmd on localhost; stopped at
 the end). Every output file of the SLURM run must equal the local run's byte for byte,
 and every rule must have run as its own sbatch job. Skipped (77), saying why, when
-slurm-wlm, munge or snakemake are not installed."""
+slurm-wlm, munge or snakemake are not installed, or no cgroup filesystem is mounted."""
 import filecmp
 import os
 import shutil
@@ -20,6 +20,11 @@ from one_node_cluster import ClusterError, OneNodeCluster, missing_programs  # n
 missing = missing_programs() + ([] if shutil.which("snakemake") else ["snakemake"])
 if missing:
     print(f"skipped: not installed: {' '.join(missing)} (apt install slurm-wlm munge snakemake)")
+    sys.exit(77)
+# slurmd (22.05, Debian 12) initialises its cgroup plugin even with proctrack/linuxproc and
+# task/none, and refuses to start where no cgroup filesystem is mounted (a bare chroot).
+if not os.path.ismount("/sys/fs/cgroup"):
+    print("skipped: no cgroup filesystem mounted at /sys/fs/cgroup: slurmd cannot start here")
     sys.exit(77)
 
 exe = os.environ["ECGTWIN"]

@@ -73,7 +73,7 @@ inline bool metric_close(const double* mt, int s, const FactorContext& fc, doubl
 /// T0 is convex), i.e. interpolates u = T − T0_s linearly instead of T. Where vertices of
 /// several sources meet (fronts meeting, the neighbouring nodes of a stimulated region)
 /// the update stays plain: mixing sources there made a stimulated face's plane wave
-/// 1.3 ms early (session 6). A source is used only where its factor describes the
+/// 1.3 ms early). A source is used only where its factor describes the
 /// local front: the tet's metric within `metric_tol` of the source's (Frobenius,
 /// relative), and the characteristic x − p* within acos(min_cos) of the ray from the
 /// source (both in the source's metric); the corrected face value never goes below

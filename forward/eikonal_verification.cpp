@@ -8,12 +8,16 @@
 namespace ecgtwin {
 namespace {
 
-Eigen::Matrix3d inverse_tensor(const PointSource& p) {
-  const auto m = metric_from_velocities(p.fibre, p.sheet, p.vf, p.vs, p.vn);
+// D⁻¹ of a fibre/sheet frame and its velocities, as a full symmetric matrix.
+Eigen::Matrix3d metric_matrix(const Eigen::Vector3d& fibre, const Eigen::Vector3d& sheet, double vf, double vs,
+                              double vn) {
+  const auto m = metric_from_velocities(fibre, sheet, vf, vs, vn);
   Eigen::Matrix3d M;
   M << m(0), m(1), m(2), m(1), m(3), m(4), m(2), m(4), m(5);
   return M;
 }
+
+Eigen::Matrix3d inverse_tensor(const PointSource& p) { return metric_matrix(p.fibre, p.sheet, p.vf, p.vs, p.vn); }
 
 } // namespace
 
@@ -109,12 +113,7 @@ Eigen::Vector3d unit_vector(Mix& g) {
   }
 }
 
-Eigen::Matrix3d case_metric(const FrontsCase& c) {
-  const auto m = metric_from_velocities(c.fibre, c.sheet, c.vf, c.vs, c.vn);
-  Eigen::Matrix3d M;
-  M << m(0), m(1), m(2), m(1), m(3), m(4), m(2), m(4), m(5);
-  return M;
-}
+Eigen::Matrix3d case_metric(const FrontsCase& c) { return metric_matrix(c.fibre, c.sheet, c.vf, c.vs, c.vn); }
 
 } // namespace
 

@@ -13,6 +13,13 @@
 namespace ecgtwin {
 namespace {
 
+// The indices 0 .. ns − 1: every stimulus of a case.
+std::vector<int> every_stimulus(int ns) {
+  std::vector<int> all(static_cast<std::size_t>(ns));
+  for (int k = 0; k < ns; ++k) all[std::size_t(k)] = k;
+  return all;
+}
+
 Eigen::VectorXd activate(const FrontsCase& c, const std::vector<int>& which, bool factored) {
   return activate_fronts_case(c, which, factored).time;
 }
@@ -35,8 +42,7 @@ TEST(EikonalFronts, NoNodeEarlierThanExactForAnyNumberOfStimuli) {
       const int ns = 1 + seed % 8;
       const FrontsCase c = fronts_case(std::uint64_t(seed), L.size, L.h, ns, 5);
       const FrontsExact e = fronts_exact(c);
-      std::vector<int> all(ns);
-      for (int k = 0; k < ns; ++k) all[k] = k;
+      const std::vector<int> all = every_stimulus(ns);
       for (const bool factored : {true, false}) {
         const FrontsScore s = fronts_score(c, e, activate(c, all, factored));
         EXPECT_EQ(s.early, 0) << "h " << L.h << " seed " << seed << (factored ? " factored" : " plain")
@@ -54,8 +60,7 @@ TEST(EikonalFronts, FactoredBandsOneStimulusAndSeveral) {
       const int ns = 1 + seed % 8;
       const FrontsCase c = fronts_case(std::uint64_t(seed), L.size, L.h, ns, 5);
       const FrontsExact e = fronts_exact(c);
-      std::vector<int> all(ns);
-      for (int k = 0; k < ns; ++k) all[k] = k;
+      const std::vector<int> all = every_stimulus(ns);
       const FrontsScore s = fronts_score(c, e, activate(c, all, true));
       for (std::size_t b = 0; b + 1 < s.bands.size(); ++b) {
         if (s.bands[b].count == 0) continue;
@@ -78,8 +83,7 @@ TEST(EikonalFronts, SeveralStimuliNeverEarlierThanTheMinimumOfSingleRuns) {
     const int ns = 1 + seed % 8;
     const FrontsCase c = fronts_case(std::uint64_t(seed), L.size, L.h, ns, 5);
     for (const bool factored : {true, false}) {
-      std::vector<int> all(ns);
-      for (int k = 0; k < ns; ++k) all[k] = k;
+      const std::vector<int> all = every_stimulus(ns);
       const Eigen::VectorXd t = activate(c, all, factored);
       Eigen::VectorXd mn = Eigen::VectorXd::Constant(t.size(), std::numeric_limits<double>::infinity());
       for (int k = 0; k < ns; ++k) mn = mn.cwiseMin(activate(c, {k}, factored));

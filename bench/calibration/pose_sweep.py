@@ -14,6 +14,13 @@ so the activation and the V_m sources are those of the unmoved heart.
         --cal meshes/small_HR06004 [--beat-name NAME --beat E07506.csv ...] \
         POSE [POSE ...]
 
+With --search N: a compass search from the first POSE instead (deterministic, no random
+choice): each axis in turn is moved by +step then -step (steps start at half of each
+bound: 5 deg, 15 / 5 / 15 mm), a move is kept when it lowers the fit report's objective
+on the first beat and stays within the bounds (rotations 10 deg, translations rl 30,
+pa 10, si 30 mm: cohort's CohortBounds), the steps are halved after a round without a
+kept move, and the search stops after N poses.
+
 POSE: comma-separated AXIS=VALUE of rot-ab, rot-rl, rot-pa (deg), tra-rl, tra-pa,
 tra-si (mm), e.g. rot-ab=10,tra-pa=-5; "ref" is the unmoved heart through the same
 remesher. DIR keeps halo/ and axes.json between calls (made on the first). Prints one
@@ -27,6 +34,7 @@ import subprocess
 import sys
 
 ORDER = ["rot-ab", "rot-rl", "rot-pa", "tra-rl", "tra-pa", "tra-si"]
+BOUND = {"rot-ab": 10, "rot-rl": 10, "rot-pa": 10, "tra-rl": 30, "tra-pa": 10, "tra-si": 30}
 HEART = "myocardium,endocardium,atria,lv_blood,rv_blood,la_blood,ra_blood"
 
 
@@ -83,7 +91,7 @@ def summary(fit):
     leads = fit["leads"]
     low = min(((l["cc_qrs"], l["lead"] + " QRS") for l in leads), default=None)
     low_t = min(((l["cc_t"], l["lead"] + " T") for l in leads), default=None)
-    return {"qrs_ms": [fit["qrs_ms"]["model"], fit["qrs_ms"]["beat"]],
+    return {"objective": round(fit["objective"], 5), "qrs_ms": [fit["qrs_ms"]["model"], fit["qrs_ms"]["beat"]],
             "qt_ms": [round(fit["qt_ms"]["model"], 1), round(fit["qt_ms"]["beat"], 1)],
             "median_cc": [round(fit["median_cc"]["qrs"], 4), round(fit["median_cc"]["t"], 4)],
             "t_polarity_right": fit["t_polarity_right"], "lowest": min(low, low_t),
@@ -146,6 +154,35 @@ def evaluate(a, halo, axes, stim, pose):
     return out
 
 
+def search(a, halo, axes, stim, start, budget):
+    """Compass search on the objective of the first beat; prints every pose it evaluates."""
+    def score(pose):
+        r = evaluate(a, halo, axes, stim, pose)
+        for line in (r if isinstance(r, list) else [r]):
+            print(json.dumps(line), flush=True)
+        return r[0]["objective"] if isinstance(r, list) else float("inf")
+
+    best, best_f, used = dict(start), score(start), 1
+    step = {k: BOUND[k] / 2 for k in ORDER}
+    while used < budget:
+        moved = False
+        for k in ORDER:
+            for sign in (1, -1):
+                value = round(best.get(k, 0.0) + sign * step[k], 6)
+                if abs(value) > BOUND[k] + 1e-9 or used >= budget:
+                    continue
+                pose = dict(best)
+                pose[k] = value
+                f = score(pose)
+                used += 1
+                if f < best_f:
+                    best, best_f, moved = pose, f, True
+                    break
+        if not moved:
+            step = {k: v / 2 for k, v in step.items()}
+    print(json.dumps({"best": best, "objective": best_f, "poses": used}), flush=True)
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("--ecgtwin", required=True)
@@ -154,11 +191,15 @@ def main():
     p.add_argument("--electrodes", required=True)
     p.add_argument("--cal", required=True, help="prefix of the _stimuli/_cv/_ap.json files")
     p.add_argument("--beat", action="append", required=True, help="NAME=mean.csv (repeatable)")
+    p.add_argument("--search", type=int, default=0, help="compass search from the first POSE, this many poses")
     p.add_argument("poses", nargs="+")
     a = p.parse_args()
     a.beats = [b.split("=", 1) for b in a.beat]
     os.makedirs(a.work, exist_ok=True)
     halo, axes, stim = prepare(a)
+    if a.search:
+        search(a, halo, axes, stim, parse_pose(a.poses[0]), a.search)
+        return
     for text in a.poses:
         r = evaluate(a, halo, axes, stim, parse_pose(text))
         for line in (r if isinstance(r, list) else [r]):

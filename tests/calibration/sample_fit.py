@@ -4,16 +4,17 @@ still fits the recording it was fitted to, HR06004 of the shared CinC 2021 recor
 evaluated as they are (`calibrate --fixed-sites` with no evaluation: only the fit report)
 with the current Eikonal solver, so the bounds have margins that a solver change of a few
 ms where fronts meet, or a re-fit, keep: the issue's targets where the fit meets them
-(QRS and QT within 10 ms, median CC on the T wave >= 0.90, every T polarity right) and,
-where it does not (median CC on the QRS 0.87 against 0.90, lowest lead 0.52 against 0.60,
-docs/calibration.md), bounds that catch a fit gone wrong: median QRS CC >= 0.82, no lead's
-QRS CC below 0.35, no lead's T CC below 0.70.
+(QRS and QT within 10 ms, median CC on the T wave >= 0.96, every T polarity right) and,
+where it does not (median CC on the QRS 0.878 against 0.90, lowest lead V2's QRS 0.46
+against 0.60, docs/calibration.md), bounds that catch a fit gone wrong: median QRS CC >=
+0.86, no lead's QRS CC below 0.40, no lead's T CC below 0.80. The committed fit report
+(meshes/tiny_HR06004_fit.json) must be reproduced (within 1 ms and 0.01 of CC).
 Also: a short calibration that moves the sites writes files that reproduce its fit report
 (the sites are simulated as the node lists written, not as the balls they move as)."""
 import json
 import os
 
-from committed_fit import evaluate, exe, run, skip_without_record, src
+from committed_fit import check_committed_report, evaluate, exe, run, skip_without_record, src
 
 skip_without_record()
 model = os.path.join(src, "meshes", "tiny.vtu")
@@ -32,12 +33,13 @@ print(" ".join(f"{l['lead']}:{l['cc_qrs']:.3f}/{l['cc_t']:.3f}" for l in leads))
 assert len(leads) == 12, len(leads)
 assert abs(fit["qrs_ms"]["model"] - fit["qrs_ms"]["beat"]) <= 10, fit["qrs_ms"]
 assert abs(fit["qt_ms"]["model"] - fit["qt_ms"]["beat"]) <= 10, fit["qt_ms"]
-assert fit["median_cc"]["t"] >= 0.90, fit["median_cc"]
+assert fit["median_cc"]["t"] >= 0.96, fit["median_cc"]
 wrong = [l["lead"] for l in leads if l["t_polarity_model"] != l["t_polarity_beat"]]
 assert not wrong and fit["t_polarity_right"] == 12, ("T polarity wrong in", wrong)
-assert fit["median_cc"]["qrs"] >= 0.82, fit["median_cc"]
-low = [(l["lead"], l["cc_qrs"], l["cc_t"]) for l in leads if l["cc_qrs"] < 0.35 or l["cc_t"] < 0.70]
+assert fit["median_cc"]["qrs"] >= 0.86, fit["median_cc"]
+low = [(l["lead"], l["cc_qrs"], l["cc_t"]) for l in leads if l["cc_qrs"] < 0.40 or l["cc_t"] < 0.80]
 assert not low, ("leads below the bounds", low)
+check_committed_report(fit, cal + "_fit.json")
 
 # The files a site-moving calibration writes reproduce its report.
 # From the anatomy's sites (node lists within 5 mm), which the calibration moves as balls.

@@ -2,16 +2,17 @@
 parameters scripts/demo.sh runs the study with) against HR06004 ($ECGTWIN_SHARED/data/
 ecg/cinc2021; skipped, exit 77, when absent), on `ecgtwin anatomy --preset small` (seed 0:
 the node ids the stimuli refer to), evaluated as it is with the current Eikonal solver.
-Checked with margins that a solver change of a few ms where fronts meet, or a re-fit,
-keeps (the committed figures in docs/calibration.md: median CC QRS 0.933, T 0.974, every
-lead's QRS >= 0.86, V2's T 0.64): QRS and QT within 10 ms, median CC >= 0.90 on the QRS
-and on the T wave, every lead's QRS CC >= 0.75, and the T polarity right in every lead whose recorded T wave is
-not nearly flat, except V1's, which the model does not reach (upright, the recording's
-inverted) and which is only required not to fall below CC -0.98 (docs/calibration.md
-says what was tried)."""
+The committed fit report (meshes/small_HR06004_fit.json: median CC QRS 0.933, T 0.974,
+every lead's QRS >= 0.86, V2's T 0.64, 10 of 12 T polarities) must be reproduced (within
+1 ms and 0.01 of CC), and the targets the fit meets hold: QRS and QT within 10 ms, median
+CC >= 0.92 on the QRS and >= 0.96 on the T wave, every lead's QRS CC >= 0.84, V2's T CC
+>= 0.55, and the T polarity right in every lead whose recorded T wave is not nearly flat,
+except V1's, which the model does not reach (upright, the recording's inverted: no pose
+of the heart within the study's bounds turns it without breaking the precordial QRS,
+docs/calibration.md) and which is only required not to fall below CC -0.95."""
 import os
 
-from committed_fit import evaluate, exe, run, skip_without_record, src
+from committed_fit import check_committed_report, evaluate, exe, run, skip_without_record, src
 
 skip_without_record()
 cal = os.path.join(src, "meshes", "small_HR06004")
@@ -23,9 +24,10 @@ print(" ".join(f"{n}:{l['cc_qrs']:.3f}/{l['cc_t']:.3f}" for n, l in leads.items(
 assert len(leads) == 12, list(leads)
 assert abs(fit["qrs_ms"]["model"] - fit["qrs_ms"]["beat"]) <= 10, fit["qrs_ms"]
 assert abs(fit["qt_ms"]["model"] - fit["qt_ms"]["beat"]) <= 10, fit["qt_ms"]
-assert fit["median_cc"]["qrs"] >= 0.90 and fit["median_cc"]["t"] >= 0.90, fit["median_cc"]
-low = [(n, l["cc_qrs"]) for n, l in leads.items() if l["cc_qrs"] < 0.75]
-assert not low, ("QRS CC below 0.75", low)
+assert fit["median_cc"]["qrs"] >= 0.92 and fit["median_cc"]["t"] >= 0.96, fit["median_cc"]
+low = [(n, l["cc_qrs"]) for n, l in leads.items() if l["cc_qrs"] < 0.84]
+assert not low, ("QRS CC below 0.84", low)
+assert leads["V2"]["cc_t"] >= 0.55, leads["V2"]
 # The polarity of a nearly flat recorded T wave (area under 20 % of the leads' mean |area|:
 # aVL and V2 of HR06004) can flip with a ms of activation; it is not required.
 mean_area = sum(abs(l["t_area_beat"]) for l in leads.values()) / 12
@@ -34,5 +36,6 @@ print("T polarity required in", sorted(clear))
 assert len(clear) >= 8, clear
 wrong = [n for n in clear if leads[n]["t_polarity_model"] != leads[n]["t_polarity_beat"]]
 assert not wrong, ("T polarity wrong in", wrong)
-assert leads["V1"]["cc_t"] >= -0.98, leads["V1"]
+assert leads["V1"]["cc_t"] >= -0.95, leads["V1"]
+check_committed_report(fit, cal + "_fit.json")
 print("sample fit small: ok")

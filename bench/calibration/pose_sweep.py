@@ -45,14 +45,20 @@ def run(args, log):
 
 
 def parse_pose(text):
+    """{axis: value} of "rot-ab=10,tra-pa=-5" ({} for "ref"); ValueError naming the item."""
     pose = {}
     if text == "ref":
         return pose
     for item in text.split(","):
-        key, value = item.split("=")
+        key, _, value = item.partition("=")
         if key not in ORDER:
-            sys.exit(f"pose_sweep: pose '{text}': unknown axis '{key}' (one of {', '.join(ORDER)})")
-        pose[key] = float(value)
+            raise ValueError(f"pose '{text}': unknown axis '{key}' (one of {', '.join(ORDER)})")
+        try:
+            pose[key] = float(value)
+        except ValueError:
+            raise ValueError(f"pose '{text}': {key}: '{value}' is not a number") from None
+        if abs(pose[key]) > BOUND[key]:
+            raise ValueError(f"pose '{text}': {key} beyond the study's bound {BOUND[key]:g}")
     return pose
 
 
@@ -195,13 +201,17 @@ def main():
     p.add_argument("poses", nargs="+")
     a = p.parse_args()
     a.beats = [b.split("=", 1) for b in a.beat]
+    try:
+        poses = [parse_pose(text) for text in a.poses]
+    except ValueError as e:
+        p.error(str(e))
     os.makedirs(a.work, exist_ok=True)
     halo, axes, stim = prepare(a)
     if a.search:
-        search(a, halo, axes, stim, parse_pose(a.poses[0]), a.search)
+        search(a, halo, axes, stim, poses[0], a.search)
         return
-    for text in a.poses:
-        r = evaluate(a, halo, axes, stim, parse_pose(text))
+    for pose in poses:
+        r = evaluate(a, halo, axes, stim, pose)
         for line in (r if isinstance(r, list) else [r]):
             print(json.dumps(line), flush=True)
 

@@ -133,8 +133,8 @@ Eigen::MatrixXd skin_potentials(const TetMesh& model, const TagTable& tags, cons
                                 const Eigen::VectorXi& skin, const std::vector<long>& wct, std::string& solver_name) {
   const SparseMatrix K = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, lw.conductivities,
                                                                                    HeartPart::bulk));
-  const SparseMatrix Ki = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, lw.conductivities,
-                                                                                    HeartPart::intra));
+  const SparseMatrix Ki = assemble_stiffness_nonzero(
+      model.V, model.T, conductivity_tensors(model, tags, lw.conductivities, HeartPart::intra));
   const long ref = electrode_index(lw, lw.reference);
   const auto solver = make_grounded_solver(K, int(lw.electrode_nodes[size_t(ref < 0 ? 0 : ref)]), o.solver);
   solver_name = solver->name();

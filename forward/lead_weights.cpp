@@ -179,7 +179,8 @@ std::vector<LeadWeights> compute_lead_weight_sets(const TetMesh& model, const Ta
   }
   const std::vector<int> heart = heart_nodes_of(model, tags);
   const SparseMatrix K = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, c, HeartPart::bulk));
-  const SparseMatrix Ki = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, c, HeartPart::intra));
+  const SparseMatrix Ki =
+      assemble_stiffness_nonzero(model.V, model.T, conductivity_tensors(model, tags, c, HeartPart::intra));
   const int ground = int(out[0].electrode_nodes[refs[0]]);
   const auto solver = make_grounded_solver(K, ground, o.solver);
 

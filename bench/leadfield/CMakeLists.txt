@@ -9,3 +9,7 @@ target_link_libraries(bench_leadfield PRIVATE ecgtwin::forward nlohmann_json::nl
 # solve on a model file: ECG error per lead, CG iterations, CPU (docs/forward_leadfield.md).
 add_executable(bench_shortcuts bench_shortcuts.cpp)
 target_link_libraries(bench_shortcuts PRIVATE ecgtwin::forward nlohmann_json::nlohmann_json)
+# The share of a variant's lead-field CPU that the outer cells' assembly takes (what
+# reusing it across anatomy variants could save; docs/forward_leadfield.md).
+add_executable(bench_outer_share bench_outer_share.cpp)
+target_link_libraries(bench_outer_share PRIVATE ecgtwin::forward nlohmann_json::nlohmann_json TBB::tbb)

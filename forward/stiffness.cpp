@@ -3,6 +3,7 @@
 #include "geometry/errors.h"
 
 #include <Eigen/LU>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -57,19 +58,31 @@ void node_incidence(const Tets& T, const std::vector<Eigen::Index>& tets, Eigen:
     for (int c = 0; c < 4; ++c) code[size_t(next[size_t(T(tets[k], c))]++)] = std::uint32_t(4 * k + size_t(c));
 }
 
-/// The sorted distinct rows of column j: the nodes of the tets around node j.
+/// Per-thread scratch of the column passes: for each node, the last column that met it
+/// and its position in that column.
+struct ColumnScratch {
+  std::vector<Eigen::Index> seen;
+  std::vector<int> at, rows;
+  explicit ColumnScratch(Eigen::Index nv) : seen(size_t(nv), -1), at(size_t(nv), 0) {}
+};
+
+/// The sorted distinct rows of column j (the nodes of the tets around node j) into
+/// w.rows, and w.at[row] = the row's position among them.
 void column_rows(const Tets& T, const std::vector<Eigen::Index>& tets, const std::vector<Eigen::Index>& start,
-                 const std::vector<std::uint32_t>& code, Eigen::Index j, std::vector<int>& rows) {
-  rows.clear();
+                 const std::vector<std::uint32_t>& code, Eigen::Index j, ColumnScratch& w) {
+  w.rows.clear();
   for (Eigen::Index p = start[size_t(j)]; p < start[size_t(j) + 1]; ++p)
-    for (int a = 0; a < 4; ++a) rows.push_back(T(tets[code[size_t(p)] >> 2], a));
-  std::sort(rows.begin(), rows.end());
-  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+    for (int a = 0; a < 4; ++a) {
+      const int i = T(tets[code[size_t(p)] >> 2], a);
+      if (w.seen[size_t(i)] != j) w.seen[size_t(i)] = j, w.rows.push_back(i);
+    }
+  std::sort(w.rows.begin(), w.rows.end());
+  for (size_t k = 0; k < w.rows.size(); ++k) w.at[size_t(w.rows[k])] = int(k);
 }
 
 /// K over the listed tets, built column by column straight into compressed storage:
-/// no triplet list (16 per tet, twice the memory of the element matrices) and no sort.
-/// Every entry sums its tets' contributions in increasing tet order from -0.0, the
+/// no triplet list (16 per tet, twice the memory of the element matrices) and no global
+/// sort. Every entry sums its tets' contributions in increasing tet order from -0.0, the
 /// additive identity, which is the order and the result of Eigen's setFromTriplets on
 /// the triplets of the tets in order: the matrix is the same bit for bit.
 SparseMatrix assemble_listed(const Points& V, const Tets& T, const Tensors& S, const std::vector<Eigen::Index>& tets) {
@@ -78,12 +91,13 @@ SparseMatrix assemble_listed(const Points& V, const Tets& T, const Tensors& S, c
   std::vector<Eigen::Index> start;
   std::vector<std::uint32_t> code;
   node_incidence(T, tets, nv, start, code);
+  tbb::enumerable_thread_specific<ColumnScratch> scratch([nv] { return ColumnScratch(nv); });
   std::vector<Eigen::Index> count(size_t(nv) + 1, 0);
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, nv), [&](const auto& r) {
-    std::vector<int> rows;
+    ColumnScratch& w = scratch.local();
     for (Eigen::Index j = r.begin(); j < r.end(); ++j) {
-      column_rows(T, tets, start, code, j, rows);
-      count[size_t(j) + 1] = Eigen::Index(rows.size());
+      column_rows(T, tets, start, code, j, w);
+      count[size_t(j) + 1] = Eigen::Index(w.rows.size());
     }
   });
   for (size_t j = 0; j < size_t(nv); ++j) count[j + 1] += count[j];
@@ -95,20 +109,18 @@ SparseMatrix assemble_listed(const Points& V, const Tets& T, const Tensors& S, c
   for (size_t j = 0; j <= size_t(nv); ++j) K.outerIndexPtr()[j] = int(count[j]);
   int* inner = K.innerIndexPtr();
   double* value = K.valuePtr();
+  for (auto& w : scratch) std::fill(w.seen.begin(), w.seen.end(), -1);
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, nv), [&](const auto& r) {
-    std::vector<int> rows;
+    ColumnScratch& w = scratch.local();
     for (Eigen::Index j = r.begin(); j < r.end(); ++j) {
-      column_rows(T, tets, start, code, j, rows);
-      const Eigen::Index c0 = count[size_t(j)];
-      std::copy(rows.begin(), rows.end(), inner + c0);
-      std::fill(value + c0, value + c0 + Eigen::Index(rows.size()), -0.0);
+      column_rows(T, tets, start, code, j, w);
+      double* col = value + count[size_t(j)];
+      std::copy(w.rows.begin(), w.rows.end(), inner + count[size_t(j)]);
+      std::fill(col, col + w.rows.size(), -0.0);
       for (Eigen::Index p = start[size_t(j)]; p < start[size_t(j) + 1]; ++p) {
         const size_t k = code[size_t(p)] >> 2, c = code[size_t(p)] & 3;
-        for (size_t a = 0; a < 4; ++a) {
-          const int i = T(tets[k], Eigen::Index(a));
-          const auto at = std::lower_bound(rows.begin(), rows.end(), i) - rows.begin();
-          value[c0 + at] += ke[16 * k + 4 * a + c]; // triplet (row T(t,a), col T(t,c), Ke(a,c))
-        }
+        for (size_t a = 0; a < 4; ++a) // the triplet (row T(t,a), column T(t,c), Ke(a,c))
+          col[w.at[size_t(T(tets[k], Eigen::Index(a)))]] += ke[16 * k + 4 * a + c];
       }
     }
   });

@@ -73,6 +73,71 @@ std::vector<char> outer_boundary_nodes(const TetMesh& model) {
     for (int a = 0; a < 3; ++a) on[size_t(model.T(code >> 2, kTetFaces[code & 3][a]))] = 1;
   return on;
 }
+
+/// The tets that have `node` as a corner, in increasing order.
+std::vector<Eigen::Index> tets_around(const TetMesh& model, Eigen::Index node) {
+  std::vector<Eigen::Index> around;
+  for (Eigen::Index t = 0; t < model.T.rows(); ++t)
+    if ((model.T.row(t).array() == int(node)).any()) around.push_back(t);
+  return around;
+}
+
+/// Whether a face through `node` belongs to one tet only, from the tets around it: a
+/// face of such a tet holds the node, and every tet sharing the face holds it too.
+bool on_outer_boundary(const TetMesh& model, Eigen::Index node, const std::vector<Eigen::Index>& around) {
+  for (const Eigen::Index t : around)
+    for (int f = 0; f < 4; ++f) {
+      if (model.T(t, f) == int(node)) continue; // the face opposite corner f must hold the node
+      int shared = 0;
+      for (const Eigen::Index u : around) {
+        int common = 0;
+        for (int a = 0; a < 4; ++a)
+          if (a != f) common += (model.T.row(u).array() == model.T(t, a)).any();
+        shared += common == 3;
+      }
+      if (shared == 1) return true;
+    }
+  return false;
+}
+
+/// Longest edge of the given tets.
+double longest_edge(const TetMesh& model, const std::vector<Eigen::Index>& tets) {
+  double edge = 0;
+  for (const Eigen::Index t : tets)
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b)
+        edge = std::max(edge, (model.V.row(model.T(t, a)) - model.V.row(model.T(t, b))).norm());
+  return edge;
+}
+
+/// The node of the model's outer boundary nearest to `xyz` (the lowest id among equally
+/// near ones) and the tets around it. The nearest few nodes are tested locally first, so
+/// the boundary of the whole model (a sort of every tet face) is found only when none of
+/// them lies on it; `boundary` holds it then, for the next electrodes.
+Eigen::Index nearest_boundary_node(const TetMesh& model, const Eigen::Vector3d& xyz, std::vector<char>& boundary,
+                                   std::vector<Eigen::Index>& around) {
+  if (boundary.empty()) {
+    std::vector<std::pair<double, Eigen::Index>> near(size_t(model.V.rows()));
+    for (Eigen::Index i = 0; i < model.V.rows(); ++i)
+      near[size_t(i)] = {(model.V.row(i).transpose() - xyz).squaredNorm(), i};
+    const size_t k = std::min<size_t>(16, near.size());
+    std::partial_sort(near.begin(), near.begin() + long(k), near.end());
+    for (size_t c = 0; c < k; ++c) {
+      around = tets_around(model, near[c].second);
+      if (on_outer_boundary(model, near[c].second, around)) return near[c].second;
+    }
+    boundary = outer_boundary_nodes(model);
+  }
+  Eigen::Index node = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < model.V.rows(); ++i) {
+    if (!boundary[size_t(i)]) continue;
+    const double d = (model.V.row(i).transpose() - xyz).squaredNorm();
+    if (d < best) best = d, node = i;
+  }
+  if (node >= 0) around = tets_around(model, node);
+  return node;
+}
 } // namespace
 
 namespace {
@@ -82,26 +147,14 @@ namespace {
 /// below it can be nearer than any skin node). It is off the model when that node is
 /// farther than max_offset_mm or, on a coarse mesh, than the longest edge of the tets
 /// around that node (a point on a skin triangle is within one edge).
-void place_electrodes(const TetMesh& model, const std::vector<char>& on_boundary,
-                      const std::vector<ElectrodeSite>& sites, const LeadFieldOptions& o, LeadWeights& lw) {
+void place_electrodes(const TetMesh& model, std::vector<char>& boundary, const std::vector<ElectrodeSite>& sites,
+                      const LeadFieldOptions& o, LeadWeights& lw) {
   for (const auto& s : sites) {
-    Eigen::Index node = -1;
-    double best = std::numeric_limits<double>::infinity();
-    for (Eigen::Index i = 0; i < model.V.rows(); ++i) {
-      if (!on_boundary[size_t(i)]) continue;
-      const double d = (model.V.row(i).transpose() - s.xyz).squaredNorm();
-      if (d < best) best = d, node = i;
-    }
+    std::vector<Eigen::Index> around;
+    const Eigen::Index node = nearest_boundary_node(model, s.xyz, boundary, around);
     if (node < 0) throw AlgorithmError("the model has no boundary faces to place electrode " + s.name + " on");
-    double local_edge = 0;
-    for (Eigen::Index t = 0; t < model.T.rows(); ++t) {
-      if ((model.T.row(t).array() != int(node)).all()) continue;
-      for (int a = 0; a < 4; ++a)
-        for (int b = a + 1; b < 4; ++b)
-          local_edge = std::max(local_edge, (model.V.row(model.T(t, a)) - model.V.row(model.T(t, b))).norm());
-    }
     const double off = (model.V.row(node).transpose() - s.xyz).norm();
-    if (off > std::max(o.max_offset_mm, local_edge))
+    if (off > std::max(o.max_offset_mm, longest_edge(model, around)))
       throw AlgorithmError("electrode " + s.name + " is off the model: its nearest node is " +
                            std::to_string(off) + " mm away");
     lw.electrodes.push_back(s.name);
@@ -166,14 +219,14 @@ std::vector<LeadWeights> compute_lead_weight_sets(const TetMesh& model, const Ta
                                                   const std::vector<std::vector<ElectrodeSite>>& sets,
                                                   const LeadFieldOptions& o) {
   if (sets.empty()) throw UsageError("no electrode set given");
-  const std::vector<char> on_boundary = outer_boundary_nodes(model);
+  std::vector<char> boundary; // the outer boundary's nodes, found only if an electrode needs them
   std::vector<LeadWeights> out(sets.size());
   std::vector<size_t> refs(sets.size());
   const std::string hash = mesh_hash(model);
   for (size_t s = 0; s < sets.size(); ++s) {
     out[s].conductivities = c;
     out[s].mesh_hash = hash;
-    place_electrodes(model, on_boundary, sets[s], o, out[s]);
+    place_electrodes(model, boundary, sets[s], o, out[s]);
     refs[s] = reference_index(out[s], o.reference, s, sets.size());
     out[s].reference = out[s].electrodes[refs[s]];
   }

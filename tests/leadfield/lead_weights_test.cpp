@@ -3,6 +3,7 @@
 #include "forward/leadfield.h"
 #include "forward/linear_solver.h"
 #include "geometry/errors.h"
+#include "geometry/boundary.h"
 #include "geometry/make_block.h"
 #include "ball_fixture.h"
 
@@ -139,4 +140,55 @@ TEST(LeadWeights, SetsShareOneSolverAndEqualSeparateCalls) {
   bad.reference = "V9";
   EXPECT_THROW(compute_lead_weight_sets(m, tags, c, sets, bad), UsageError);
   EXPECT_THROW(compute_lead_weight_sets(m, tags, c, {}, {}), UsageError);
+}
+
+namespace {
+/// The rule of the placement, the slow way: the node of the faces used by one tet nearest
+/// to xyz, the lowest id among equally near ones.
+long nearest_boundary_node_brute(const TetMesh& m, const Eigen::Vector3d& xyz) {
+  std::vector<char> on(size_t(m.V.rows()), 0);
+  for (const std::uint32_t code : single_face_codes(m.T))
+    for (int a = 0; a < 3; ++a) on[size_t(m.T(code >> 2, kTetFaces[code & 3][a]))] = 1;
+  long best = -1;
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    if (on[size_t(i)] && (best < 0 || (m.V.row(i).transpose() - xyz).squaredNorm() <
+                                          (m.V.row(best).transpose() - xyz).squaredNorm()))
+      best = long(i);
+  return best;
+}
+} // namespace
+
+// Electrodes on, above and below the surface of generated balls and blocks (random size,
+// resolution, frame), and deep inside (where the nearest nodes are all interior and the
+// whole boundary must be searched): each lands on the brute-force nearest boundary node.
+TEST(LeadWeights, ElectrodesLandOnTheNearestBoundaryNode) {
+  std::mt19937 rng(2025);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < 6; ++k) {
+    const bool ball = k % 2 == 0;
+    TetMesh m = ball ? make_ball(4 + k, 30 + 5 * k) : make_block({5 + k, 4 + k, 6, {0, 0, 0}, {40, 30, 50}, 12});
+    const Eigen::Vector3d shift(10 * u(rng), 10 * u(rng), 10 * u(rng));
+    m.V.rowwise() += shift.transpose();
+    const Eigen::Vector3d centre = 0.5 * (m.V.colwise().minCoeff() + m.V.colwise().maxCoeff()).transpose();
+    for (Eigen::Index t = 0; t < m.T.rows(); ++t) {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (int a = 0; a < 4; ++a) c += m.V.row(m.T(t, a)).transpose() / 4;
+      m.tag[t] = (c - centre).norm() < 12 ? 1 : 12;
+    }
+    m.fibre = Eigen::MatrixX3d::Constant(m.T.rows(), 3, 1 / std::sqrt(3.0));
+    std::vector<ElectrodeSite> sites;
+    for (int e = 0; e < 12; ++e) {
+      const Eigen::Vector3d dir = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+      Eigen::Vector3d x = centre;
+      while (x == centre || (m.V.rowwise() - x.transpose()).rowwise().norm().minCoeff() < 3) x += 0.5 * dir;
+      const double depth = e < 10 ? 2 * u(rng) : -1e9; // 2 mm out or in; the last two at the centre
+      sites.push_back({"E" + std::to_string(e), depth < -1e8 ? centre : Eigen::Vector3d(x - (3 + depth) * dir), -1});
+    }
+    LeadFieldOptions o;
+    o.max_offset_mm = 1e9;
+    o.solver.kind = SolverKind::cholmod;
+    const LeadWeights lw = compute_lead_weights(m, default_tag_table(), conductivity_table("study-a"), sites, o);
+    for (size_t e = 0; e < sites.size(); ++e)
+      EXPECT_EQ(lw.electrode_nodes[e], nearest_boundary_node_brute(m, sites[e].xyz)) << "case " << k << " " << e;
+  }
 }

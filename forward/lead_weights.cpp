@@ -162,6 +162,18 @@ void place_electrodes(const TetMesh& model, std::vector<char>& boundary, const s
   }
 }
 
+} // namespace
+
+std::vector<long> place_electrode_nodes(const TetMesh& model, const std::vector<ElectrodeSite>& sites,
+                                        const LeadFieldOptions& o) {
+  std::vector<char> boundary;
+  LeadWeights lw;
+  place_electrodes(model, boundary, sites, o, lw);
+  return lw.electrode_nodes;
+}
+
+namespace {
+
 /// Index of the reference electrode of a set (the first if none is named).
 size_t reference_index(const LeadWeights& lw, const std::string& name, size_t set, size_t sets) {
   if (name.empty()) return 0;

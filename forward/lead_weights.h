@@ -40,6 +40,13 @@ struct LeadWeights {
   std::string solver;                  ///< "cholmod" or "amg" (the one used; metadata only)
 };
 
+/// The model node of each electrode, as compute_lead_weights places them: the node of the
+/// model's outer boundary nearest to its position (the lowest id among equally near
+/// ones). Throws AlgorithmError naming an electrode farther than max_offset_mm and than
+/// the longest edge around that node.
+std::vector<long> place_electrode_nodes(const TetMesh& model, const std::vector<ElectrodeSite>& sites,
+                                        const LeadFieldOptions& options);
+
 /// Assembles the bulk (σ_i + σ_e in the heart) and intracellular stiffness of `model`,
 /// factorises (or sets up AMG) once, solves one lead field per electrode and forms W. Throws
 /// AlgorithmError naming an electrode that is off the model or a tissue without a

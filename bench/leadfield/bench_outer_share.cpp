@@ -11,7 +11,6 @@
 #include "forward/conductivity.h"
 #include "forward/lead_weights.h"
 #include "forward/leadfield.h"
-#include "geometry/boundary.h"
 #include "geometry/io/read_mesh.h"
 #include "geometry/make_block.h"
 
@@ -123,23 +122,6 @@ json assembly_cpu(const TetMesh& m, const TagTable& tags, const Conductivities& 
   return {{"tensors", tensors}, {"K", k}, {"Ki", ki}, {"K_nonzeros", nnz}, {"total", tensors + k + ki}};
 }
 
-/// The outer-boundary node nearest to each electrode (as compute_lead_weights places them).
-std::vector<int> electrode_nodes(const TetMesh& m, const std::vector<ElectrodeSite>& sites) {
-  std::vector<char> on(size_t(m.V.rows()), 0);
-  for (const std::uint32_t code : single_face_codes(m.T))
-    for (int a = 0; a < 3; ++a) on[size_t(m.T(code >> 2, kTetFaces[code & 3][a]))] = 1;
-  std::vector<int> nodes;
-  for (const auto& s : sites) {
-    Eigen::Index best = -1;
-    double d2 = 1e300;
-    for (Eigen::Index i = 0; i < m.V.rows(); ++i)
-      if (on[size_t(i)] && (m.V.row(i).transpose() - s.xyz).squaredNorm() < d2)
-        d2 = (m.V.row(i).transpose() - s.xyz).squaredNorm(), best = i;
-    nodes.push_back(int(best));
-  }
-  return nodes;
-}
-
 /// One lead-field call's phases in the order compute_lead_weight_sets runs them, each
 /// timed once in this fresh process (so each pays its first-touch page faults as the
 /// verb does), with the AMG solver.
@@ -147,7 +129,9 @@ json call_phases(const TetMesh& m, const TagTable& tags, const Conductivities& c
                  const std::vector<ElectrodeSite>& sites, const SolverOptions& so) {
   json j;
   double c0 = cpu();
-  const std::vector<int> nodes = electrode_nodes(m, sites);
+  std::vector<int> nodes;
+  LeadFieldOptions lo;
+  for (const long n : place_electrode_nodes(m, sites, lo)) nodes.push_back(int(n));
   j["place_electrodes"] = cpu() - c0;
   c0 = cpu();
   const Tensors Sb = conductivity_tensors(m, tags, c, HeartPart::bulk);
@@ -221,6 +205,24 @@ int main(int argc, char** argv) {
   // Warm repeats (memory already touched), for the outer cells' fraction of the assembly.
   out["warm_all"] = assembly_cpu(m, tags, c);
   out["warm_outer"] = assembly_cpu(cell_range(m, 0, outer), tags, c);
+  // What a reuse would still do: assemble the other cells, add the stored outer part.
+  {
+    const TetMesh rest = cell_range(m, outer, m.T.rows());
+    const SparseMatrix Ko = assemble_stiffness(m.V, cell_range(m, 0, outer).T,
+                                               conductivity_tensors(cell_range(m, 0, outer), tags, c));
+    double k_rest = 1e30, add = 1e30;
+    for (int r = 0; r < 3; ++r) {
+      double c1 = cpu();
+      const SparseMatrix Kr = assemble_stiffness(rest.V, rest.T, conductivity_tensors(rest, tags, c));
+      k_rest = std::min(k_rest, cpu() - c1);
+      c1 = cpu();
+      const SparseMatrix K = Ko + Kr;
+      add = std::min(add, cpu() - c1);
+    }
+    const double k_all = out["warm_all"]["K"].get<double>() + out["warm_all"]["tensors"].get<double>() / 2;
+    out["warm_reuse"] = {{"K_rest_with_tensors", k_rest}, {"add_outer", add}, {"K_all_with_tensors", k_all},
+                         {"net_fraction_saved", (k_all - k_rest - add) / k_all}};
+  }
   const double outer_fraction_K = out["warm_outer"]["K"].get<double>() / out["warm_all"]["K"].get<double>();
   const double read = block ? 0.0 : out["read"].get<double>();
   const double call_cpu = call["total"].get<double>() + read;
@@ -230,6 +232,9 @@ int main(int argc, char** argv) {
                                                  call["tensors_bulk"].get<double>() + call["tensors_intra"].get<double>()) /
                                                     call_cpu},
                           {"outer_K_upper_bound", saved / call_cpu},
+                          {"outer_K_net_of_the_addition",
+                           out["warm_reuse"]["net_fraction_saved"].get<double>() *
+                               (call["assemble_K"].get<double>() + call["tensors_bulk"].get<double>()) / call_cpu},
                           {"assembly_Ki", call["assemble_Ki"].get<double>() / call_cpu}};
   out["peak_rss"] = peak_gib();
   std::cout << out.dump(2) << '\n';

@@ -131,10 +131,11 @@ Eigen::MatrixXd skin_potentials(const TetMesh& model, const TagTable& tags, cons
                                 const ApTemplate& ap, const BspmOptions& o, const Eigen::VectorXd& T,
                                 const Eigen::VectorXd& apd, const std::vector<double>& times,
                                 const Eigen::VectorXi& skin, const std::vector<long>& wct, std::string& solver_name) {
-  const SparseMatrix K = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, lw.conductivities,
-                                                                                   HeartPart::bulk));
-  const SparseMatrix Ki = assemble_stiffness_nonzero(
-      model.V, model.T, conductivity_tensors(model, tags, lw.conductivities, HeartPart::intra));
+  Tensors sigma = conductivity_tensors(model, tags, lw.conductivities, HeartPart::bulk);
+  const SparseMatrix K = assemble_stiffness(model.V, model.T, sigma);
+  fill_conductivity_tensors(model, tags, lw.conductivities, HeartPart::intra, sigma); // in the same memory
+  const SparseMatrix Ki = assemble_stiffness_nonzero(model.V, model.T, sigma);
+  sigma = Tensors();
   const long ref = electrode_index(lw, lw.reference);
   const auto solver = make_grounded_solver(K, int(lw.electrode_nodes[size_t(ref < 0 ? 0 : ref)]), o.solver);
   solver_name = solver->name();

@@ -90,6 +90,13 @@ void remove_tissues(Conductivities& c, const std::vector<std::string>& names) {
 Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>
 conductivity_tensors(const TetMesh& mesh, const TagTable& tags, const Conductivities& c,
                      HeartPart part) {
+  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> S;
+  fill_conductivity_tensors(mesh, tags, c, part, S);
+  return S;
+}
+
+void fill_conductivity_tensors(const TetMesh& mesh, const TagTable& tags, const Conductivities& c, HeartPart part,
+                               Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>& S) {
   // Resolve each distinct tag once.
   struct Kind { bool heart; double iso; };
   std::unordered_map<int, Kind> kinds;
@@ -108,7 +115,7 @@ conductivity_tensors(const TetMesh& mesh, const TagTable& tags, const Conductivi
       kinds[tag] = {false, it->second};
     }
   }
-  Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> S(mesh.T.rows(), 9);
+  S.resize(mesh.T.rows(), 9);
   const double il = c.intra_long, it = c.intra_trans;
   const double el = part == HeartPart::bulk ? c.extra_long : 0.0;
   const double et = part == HeartPart::bulk ? c.extra_trans : 0.0;
@@ -129,7 +136,6 @@ conductivity_tensors(const TetMesh& mesh, const TagTable& tags, const Conductivi
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) S(t, 3 * a + b) = s(a, b);
   }
-  return S;
 }
 
 } // namespace ecgtwin

@@ -48,5 +48,9 @@ enum class HeartPart { bulk, intra };
 Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>
 conductivity_tensors(const TetMesh& mesh, const TagTable& tags, const Conductivities& c,
                      HeartPart part = HeartPart::bulk);
+/// As conductivity_tensors, into S (resized to #T by 9: an S of that size keeps its
+/// memory, so a second field reuses the first's pages instead of touching new ones).
+void fill_conductivity_tensors(const TetMesh& mesh, const TagTable& tags, const Conductivities& c, HeartPart part,
+                               Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>& S);
 
 } // namespace ecgtwin

@@ -243,9 +243,11 @@ std::vector<LeadWeights> compute_lead_weight_sets(const TetMesh& model, const Ta
     out[s].reference = out[s].electrodes[refs[s]];
   }
   const std::vector<int> heart = heart_nodes_of(model, tags);
-  const SparseMatrix K = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, c, HeartPart::bulk));
-  const SparseMatrix Ki =
-      assemble_stiffness_nonzero(model.V, model.T, conductivity_tensors(model, tags, c, HeartPart::intra));
+  Tensors S = conductivity_tensors(model, tags, c, HeartPart::bulk);
+  const SparseMatrix K = assemble_stiffness(model.V, model.T, S);
+  fill_conductivity_tensors(model, tags, c, HeartPart::intra, S); // in the same memory
+  const SparseMatrix Ki = assemble_stiffness_nonzero(model.V, model.T, S);
+  S = Tensors();
   const int ground = int(out[0].electrode_nodes[refs[0]]);
   const auto solver = make_grounded_solver(K, ground, o.solver);
 

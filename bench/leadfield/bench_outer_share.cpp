@@ -134,13 +134,13 @@ json call_phases(const TetMesh& m, const TagTable& tags, const Conductivities& c
   for (const long n : place_electrode_nodes(m, sites, lo)) nodes.push_back(int(n));
   j["place_electrodes"] = cpu() - c0;
   c0 = cpu();
-  const Tensors Sb = conductivity_tensors(m, tags, c, HeartPart::bulk);
+  Tensors Si = conductivity_tensors(m, tags, c, HeartPart::bulk); // the bulk field first, as the verb
   j["tensors_bulk"] = cpu() - c0;
   c0 = cpu();
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, Sb);
+  const SparseMatrix K = assemble_stiffness(m.V, m.T, Si);
   j["assemble_K"] = cpu() - c0;
   c0 = cpu();
-  const Tensors Si = conductivity_tensors(m, tags, c, HeartPart::intra);
+  fill_conductivity_tensors(m, tags, c, HeartPart::intra, Si);
   j["tensors_intra"] = cpu() - c0;
   c0 = cpu();
   const SparseMatrix Ki = assemble_stiffness_nonzero(m.V, m.T, Si);

@@ -10,7 +10,6 @@
 //                        [removals=lungs,fat; a+b removes both at once] [full=cholmod]
 #include "../../tests/leadfield/shortcut_study.h"
 #include "forward/lead_weights.h"
-#include "geometry/boundary.h"
 #include "geometry/io/read_mesh.h"
 
 #include <nlohmann/json.hpp>
@@ -40,20 +39,10 @@ double peak_gib() {
   return double(u.ru_maxrss) / (1024.0 * 1024.0);
 }
 
-/// The outer-boundary node nearest to each electrode.
+/// The model node of each electrode, as `ecgtwin leadfield` places them.
 std::vector<int> electrode_nodes(const TetMesh& m, const std::vector<ElectrodeSite>& sites) {
-  std::vector<char> on(size_t(m.V.rows()), 0);
-  for (const std::uint32_t code : single_face_codes(m.T))
-    for (int a = 0; a < 3; ++a) on[size_t(m.T(code >> 2, kTetFaces[code & 3][a]))] = 1;
   std::vector<int> nodes;
-  for (const auto& s : sites) {
-    int best = -1;
-    for (Eigen::Index i = 0; i < m.V.rows(); ++i)
-      if (on[size_t(i)] && (best < 0 || (m.V.row(i).transpose() - s.xyz).norm() <
-                                            (m.V.row(best).transpose() - s.xyz).norm()))
-        best = int(i);
-    nodes.push_back(best);
-  }
+  for (const long n : place_electrode_nodes(m, sites, LeadFieldOptions{})) nodes.push_back(int(n));
   return nodes;
 }
 

@@ -74,12 +74,30 @@ std::vector<char> outer_boundary_nodes(const TetMesh& model) {
   return on;
 }
 
-/// The tets that have `node` as a corner, in increasing order.
-std::vector<Eigen::Index> tets_around(const TetMesh& model, Eigen::Index node) {
-  std::vector<Eigen::Index> around;
+/// The tets around each of `nodes` (corner of the tet), in increasing order, from one
+/// pass over the tets.
+std::vector<std::vector<Eigen::Index>> tets_around(const TetMesh& model, const std::vector<Eigen::Index>& nodes) {
+  std::vector<signed char> slot(size_t(model.V.rows()), -1);
+  for (size_t c = 0; c < nodes.size(); ++c) slot[size_t(nodes[c])] = static_cast<signed char>(c);
+  std::vector<std::vector<Eigen::Index>> around(nodes.size());
   for (Eigen::Index t = 0; t < model.T.rows(); ++t)
-    if ((model.T.row(t).array() == int(node)).any()) around.push_back(t);
+    for (int a = 0; a < 4; ++a)
+      if (const int c = slot[size_t(model.T(t, a))]; c >= 0) around[size_t(c)].push_back(t);
   return around;
+}
+
+/// The k nodes nearest to xyz, nearest first (equally near: the lower id first).
+std::vector<Eigen::Index> nearest_nodes(const Points& V, const Eigen::Vector3d& xyz, size_t k) {
+  std::vector<std::pair<double, Eigen::Index>> best; // sorted, at most k
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const std::pair<double, Eigen::Index> d{(V.row(i).transpose() - xyz).squaredNorm(), i};
+    if (best.size() == k && !(d < best.back())) continue;
+    best.insert(std::upper_bound(best.begin(), best.end(), d), d);
+    if (best.size() > k) best.pop_back();
+  }
+  std::vector<Eigen::Index> nodes;
+  for (const auto& [d2, i] : best) nodes.push_back(i);
+  return nodes;
 }
 
 /// Whether a face through `node` belongs to one tet only, from the tets around it: a
@@ -117,15 +135,13 @@ double longest_edge(const TetMesh& model, const std::vector<Eigen::Index>& tets)
 Eigen::Index nearest_boundary_node(const TetMesh& model, const Eigen::Vector3d& xyz, std::vector<char>& boundary,
                                    std::vector<Eigen::Index>& around) {
   if (boundary.empty()) {
-    std::vector<std::pair<double, Eigen::Index>> near(size_t(model.V.rows()));
-    for (Eigen::Index i = 0; i < model.V.rows(); ++i)
-      near[size_t(i)] = {(model.V.row(i).transpose() - xyz).squaredNorm(), i};
-    const size_t k = std::min<size_t>(16, near.size());
-    std::partial_sort(near.begin(), near.begin() + long(k), near.end());
-    for (size_t c = 0; c < k; ++c) {
-      around = tets_around(model, near[c].second);
-      if (on_outer_boundary(model, near[c].second, around)) return near[c].second;
-    }
+    const std::vector<Eigen::Index> near = nearest_nodes(model.V, xyz, 16);
+    std::vector<std::vector<Eigen::Index>> tets = tets_around(model, near);
+    for (size_t c = 0; c < near.size(); ++c)
+      if (on_outer_boundary(model, near[c], tets[c])) {
+        around = std::move(tets[c]);
+        return near[c];
+      }
     boundary = outer_boundary_nodes(model);
   }
   Eigen::Index node = -1;
@@ -135,7 +151,7 @@ Eigen::Index nearest_boundary_node(const TetMesh& model, const Eigen::Vector3d& 
     const double d = (model.V.row(i).transpose() - xyz).squaredNorm();
     if (d < best) best = d, node = i;
   }
-  if (node >= 0) around = tets_around(model, node);
+  if (node >= 0) around = std::move(tets_around(model, {node})[0]);
   return node;
 }
 } // namespace

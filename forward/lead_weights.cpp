@@ -73,6 +73,87 @@ std::vector<char> outer_boundary_nodes(const TetMesh& model) {
     for (int a = 0; a < 3; ++a) on[size_t(model.T(code >> 2, kTetFaces[code & 3][a]))] = 1;
   return on;
 }
+
+/// The tets around each of `nodes` (corner of the tet), in increasing order, from one
+/// pass over the tets.
+std::vector<std::vector<Eigen::Index>> tets_around(const TetMesh& model, const std::vector<Eigen::Index>& nodes) {
+  std::vector<signed char> slot(size_t(model.V.rows()), -1);
+  for (size_t c = 0; c < nodes.size(); ++c) slot[size_t(nodes[c])] = static_cast<signed char>(c);
+  std::vector<std::vector<Eigen::Index>> around(nodes.size());
+  for (Eigen::Index t = 0; t < model.T.rows(); ++t)
+    for (int a = 0; a < 4; ++a)
+      if (const int c = slot[size_t(model.T(t, a))]; c >= 0) around[size_t(c)].push_back(t);
+  return around;
+}
+
+/// The k nodes nearest to xyz, nearest first (equally near: the lower id first).
+std::vector<Eigen::Index> nearest_nodes(const Points& V, const Eigen::Vector3d& xyz, size_t k) {
+  std::vector<std::pair<double, Eigen::Index>> best; // sorted, at most k
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const std::pair<double, Eigen::Index> d{(V.row(i).transpose() - xyz).squaredNorm(), i};
+    if (best.size() == k && !(d < best.back())) continue;
+    best.insert(std::upper_bound(best.begin(), best.end(), d), d);
+    if (best.size() > k) best.pop_back();
+  }
+  std::vector<Eigen::Index> nodes;
+  for (const auto& [d2, i] : best) nodes.push_back(i);
+  return nodes;
+}
+
+/// Whether a face through `node` belongs to one tet only, from the tets around it: a
+/// face of such a tet holds the node, and every tet sharing the face holds it too.
+bool on_outer_boundary(const TetMesh& model, Eigen::Index node, const std::vector<Eigen::Index>& around) {
+  for (const Eigen::Index t : around)
+    for (int f = 0; f < 4; ++f) {
+      if (model.T(t, f) == int(node)) continue; // the face opposite corner f must hold the node
+      int shared = 0;
+      for (const Eigen::Index u : around) {
+        int common = 0;
+        for (int a = 0; a < 4; ++a)
+          if (a != f) common += (model.T.row(u).array() == model.T(t, a)).any();
+        shared += common == 3;
+      }
+      if (shared == 1) return true;
+    }
+  return false;
+}
+
+/// Longest edge of the given tets.
+double longest_edge(const TetMesh& model, const std::vector<Eigen::Index>& tets) {
+  double edge = 0;
+  for (const Eigen::Index t : tets)
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b)
+        edge = std::max(edge, (model.V.row(model.T(t, a)) - model.V.row(model.T(t, b))).norm());
+  return edge;
+}
+
+/// The node of the model's outer boundary nearest to `xyz` (the lowest id among equally
+/// near ones) and the tets around it. The nearest few nodes are tested locally first, so
+/// the boundary of the whole model (a sort of every tet face) is found only when none of
+/// them lies on it; `boundary` holds it then, for the next electrodes.
+Eigen::Index nearest_boundary_node(const TetMesh& model, const Eigen::Vector3d& xyz, std::vector<char>& boundary,
+                                   std::vector<Eigen::Index>& around) {
+  if (boundary.empty()) {
+    const std::vector<Eigen::Index> near = nearest_nodes(model.V, xyz, 16);
+    std::vector<std::vector<Eigen::Index>> tets = tets_around(model, near);
+    for (size_t c = 0; c < near.size(); ++c)
+      if (on_outer_boundary(model, near[c], tets[c])) {
+        around = std::move(tets[c]);
+        return near[c];
+      }
+    boundary = outer_boundary_nodes(model);
+  }
+  Eigen::Index node = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < model.V.rows(); ++i) {
+    if (!boundary[size_t(i)]) continue;
+    const double d = (model.V.row(i).transpose() - xyz).squaredNorm();
+    if (d < best) best = d, node = i;
+  }
+  if (node >= 0) around = std::move(tets_around(model, {node})[0]);
+  return node;
+}
 } // namespace
 
 namespace {
@@ -82,32 +163,32 @@ namespace {
 /// below it can be nearer than any skin node). It is off the model when that node is
 /// farther than max_offset_mm or, on a coarse mesh, than the longest edge of the tets
 /// around that node (a point on a skin triangle is within one edge).
-void place_electrodes(const TetMesh& model, const std::vector<char>& on_boundary,
-                      const std::vector<ElectrodeSite>& sites, const LeadFieldOptions& o, LeadWeights& lw) {
+void place_electrodes(const TetMesh& model, std::vector<char>& boundary, const std::vector<ElectrodeSite>& sites,
+                      const LeadFieldOptions& o, LeadWeights& lw) {
   for (const auto& s : sites) {
-    Eigen::Index node = -1;
-    double best = std::numeric_limits<double>::infinity();
-    for (Eigen::Index i = 0; i < model.V.rows(); ++i) {
-      if (!on_boundary[size_t(i)]) continue;
-      const double d = (model.V.row(i).transpose() - s.xyz).squaredNorm();
-      if (d < best) best = d, node = i;
-    }
+    std::vector<Eigen::Index> around;
+    const Eigen::Index node = nearest_boundary_node(model, s.xyz, boundary, around);
     if (node < 0) throw AlgorithmError("the model has no boundary faces to place electrode " + s.name + " on");
-    double local_edge = 0;
-    for (Eigen::Index t = 0; t < model.T.rows(); ++t) {
-      if ((model.T.row(t).array() != int(node)).all()) continue;
-      for (int a = 0; a < 4; ++a)
-        for (int b = a + 1; b < 4; ++b)
-          local_edge = std::max(local_edge, (model.V.row(model.T(t, a)) - model.V.row(model.T(t, b))).norm());
-    }
     const double off = (model.V.row(node).transpose() - s.xyz).norm();
-    if (off > std::max(o.max_offset_mm, local_edge))
+    if (off > std::max(o.max_offset_mm, longest_edge(model, around)))
       throw AlgorithmError("electrode " + s.name + " is off the model: its nearest node is " +
                            std::to_string(off) + " mm away");
     lw.electrodes.push_back(s.name);
     lw.electrode_nodes.push_back(long(node));
   }
 }
+
+} // namespace
+
+std::vector<long> place_electrode_nodes(const TetMesh& model, const std::vector<ElectrodeSite>& sites,
+                                        const LeadFieldOptions& o) {
+  std::vector<char> boundary;
+  LeadWeights lw;
+  place_electrodes(model, boundary, sites, o, lw);
+  return lw.electrode_nodes;
+}
+
+namespace {
 
 /// Index of the reference electrode of a set (the first if none is named).
 size_t reference_index(const LeadWeights& lw, const std::string& name, size_t set, size_t sets) {
@@ -166,20 +247,23 @@ std::vector<LeadWeights> compute_lead_weight_sets(const TetMesh& model, const Ta
                                                   const std::vector<std::vector<ElectrodeSite>>& sets,
                                                   const LeadFieldOptions& o) {
   if (sets.empty()) throw UsageError("no electrode set given");
-  const std::vector<char> on_boundary = outer_boundary_nodes(model);
+  std::vector<char> boundary; // the outer boundary's nodes, found only if an electrode needs them
   std::vector<LeadWeights> out(sets.size());
   std::vector<size_t> refs(sets.size());
   const std::string hash = mesh_hash(model);
   for (size_t s = 0; s < sets.size(); ++s) {
     out[s].conductivities = c;
     out[s].mesh_hash = hash;
-    place_electrodes(model, on_boundary, sets[s], o, out[s]);
+    place_electrodes(model, boundary, sets[s], o, out[s]);
     refs[s] = reference_index(out[s], o.reference, s, sets.size());
     out[s].reference = out[s].electrodes[refs[s]];
   }
   const std::vector<int> heart = heart_nodes_of(model, tags);
-  const SparseMatrix K = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, c, HeartPart::bulk));
-  const SparseMatrix Ki = assemble_stiffness(model.V, model.T, conductivity_tensors(model, tags, c, HeartPart::intra));
+  Tensors S = conductivity_tensors(model, tags, c, HeartPart::bulk);
+  const SparseMatrix K = assemble_stiffness(model.V, model.T, S);
+  fill_conductivity_tensors(model, tags, c, HeartPart::intra, S); // in the same memory
+  const SparseMatrix Ki = assemble_stiffness_nonzero(model.V, model.T, S);
+  S = Tensors();
   const int ground = int(out[0].electrode_nodes[refs[0]]);
   const auto solver = make_grounded_solver(K, ground, o.solver);
 

@@ -16,6 +16,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <ctime>
 #include <limits>
@@ -466,6 +467,90 @@ Eigen::VectorXd Solver::solve(EikonalStats& st) {
   return std::move(u_);
 }
 
+/// Spreads the low 21 bits of x to every third bit (a Morton code's one axis).
+std::uint64_t spread3(std::uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+
+/// The mesh renumbered for memory locality: meshes come with nodes and tets in an
+/// arbitrary order (on the sample hearts the vertices of one tet lie ~35k ids apart), so
+/// every round waits on memory. Nodes of active tets come first, in Morton order of their
+/// position; tets are grouped by their smallest new vertex id. A tet keeps its vertex order
+/// and every step of the solver is independent of the numbering (offers are minima, rounds
+/// are sets), so the times are the same bit for bit.
+struct Renumbered {
+  Points V;
+  Tets T;
+  TetMetrics m;
+  Eigen::VectorXd initial;
+  EikonalOptions o;
+  std::vector<int> old_of; ///< new node id -> given node id
+};
+
+std::vector<int> locality_order(const Points& V, const Tets& T, const TetMetrics& m) {
+  const long nv = V.rows();
+  std::vector<unsigned char> active(std::size_t(nv), 0);
+  for (long t = 0; t < T.rows(); ++t)
+    if (!m.row(t).hasNaN())
+      for (int k = 0; k < 4; ++k) active[std::size_t(T(t, k))] = 1;
+  const Eigen::RowVector3d lo = nv > 0 ? Eigen::RowVector3d(V.colwise().minCoeff()) : Eigen::RowVector3d::Zero();
+  const double span = nv > 0 ? std::max((V.colwise().maxCoeff() - V.colwise().minCoeff()).maxCoeff(), 1e-300) : 1;
+  std::vector<std::uint64_t> key(static_cast<std::size_t>(nv));
+  for (long i = 0; i < nv; ++i) {
+    std::uint64_t code = 0;
+    for (int d = 0; d < 3; ++d) {
+      const double q = std::clamp((V(i, d) - lo[d]) / span, 0.0, 1.0) * double(0x1fffff);
+      code |= spread3(std::uint64_t(q)) << d;
+    }
+    key[std::size_t(i)] = code | std::uint64_t(!active[std::size_t(i)]) << 63;
+  }
+  std::vector<int> old_of(static_cast<std::size_t>(nv));
+  for (long i = 0; i < nv; ++i) old_of[std::size_t(i)] = int(i);
+  std::sort(old_of.begin(), old_of.end(), [&](int a, int b) {
+    return key[std::size_t(a)] != key[std::size_t(b)] ? key[std::size_t(a)] < key[std::size_t(b)] : a < b;
+  });
+  return old_of;
+}
+
+Renumbered renumber(const Points& V, const Tets& T, const TetMetrics& m, const Eigen::VectorXd& initial,
+                    const EikonalOptions& o) {
+  Renumbered r;
+  const long nv = V.rows(), nt = T.rows();
+  r.old_of = locality_order(V, T, m);
+  std::vector<int> new_of(static_cast<std::size_t>(nv));
+  for (long i = 0; i < nv; ++i) new_of[std::size_t(r.old_of[std::size_t(i)])] = int(i);
+  r.V.resize(nv, 3);
+  r.initial.resize(nv);
+  for (long i = 0; i < nv; ++i) r.V.row(i) = V.row(r.old_of[std::size_t(i)]), r.initial[i] = initial[r.old_of[std::size_t(i)]];
+  // Tets by their smallest new vertex id (a counting sort: stable, so ties keep the given order).
+  std::vector<long> start(std::size_t(nv) + 1, 0);
+  std::vector<int> first(static_cast<std::size_t>(nt));
+  for (long t = 0; t < nt; ++t) {
+    int f = std::numeric_limits<int>::max();
+    for (int k = 0; k < 4; ++k) f = std::min(f, new_of[std::size_t(T(t, k))]);
+    first[std::size_t(t)] = f;
+    ++start[std::size_t(f) + 1];
+  }
+  for (long i = 0; i < nv; ++i) start[std::size_t(i) + 1] += start[std::size_t(i)];
+  r.T.resize(nt, 4);
+  r.m.resize(nt, 6);
+  for (long t = 0; t < nt; ++t) {
+    const long n = start[std::size_t(first[std::size_t(t)])]++;
+    for (int k = 0; k < 4; ++k) r.T(n, k) = new_of[std::size_t(T(t, k))];
+    r.m.row(n) = m.row(t);
+  }
+  r.o = o;
+  for (std::size_t i = 0; i < o.initial_source.size(); ++i)
+    r.o.initial_source[i] = o.initial_source[std::size_t(r.old_of[i])];
+  return r;
+}
+
 } // namespace
 
 Eigen::Matrix<double, 1, 6> metric_from_velocities(const Eigen::Vector3d& fibre,
@@ -484,9 +569,28 @@ Eigen::Matrix<double, 1, 6> metric_from_velocities(const Eigen::Vector3d& fibre,
 Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& metrics,
                               const Eigen::VectorXd& initial, const EikonalOptions& o,
                               EikonalStats* stats) {
-  Solver s(V, T, metrics, initial, o);
+  const std::clock_t c0 = std::clock();
+  const auto w0 = std::chrono::steady_clock::now();
+  // Bad input is reported by the solver on the given numbering (its messages name node ids).
+  const auto bad_source = [&](int s) { return s < -1 || s >= long(o.sources.size()); };
+  if (metrics.rows() != T.rows() || initial.size() != V.rows() ||
+      (T.size() > 0 && (T.minCoeff() < 0 || T.maxCoeff() >= V.rows())) ||
+      (!o.initial_source.empty() && long(o.initial_source.size()) != V.rows()) ||
+      std::any_of(o.initial_source.begin(), o.initial_source.end(), bad_source)) {
+    Solver s(V, T, metrics, initial, o);
+    EikonalStats st;
+    return s.solve(st); // throws the solver's UsageError
+  }
+  const Renumbered r = renumber(V, T, metrics, initial, o);
+  const double renumber_cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
+  const double renumber_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  Solver s(r.V, r.T, r.m, r.initial, r.o);
   EikonalStats st;
-  Eigen::VectorXd u = s.solve(st);
+  const Eigen::VectorXd un = s.solve(st);
+  Eigen::VectorXd u(un.size());
+  for (long i = 0; i < un.size(); ++i) u[r.old_of[std::size_t(i)]] = un[i];
+  st.setup_cpu += renumber_cpu;
+  st.setup_wall += renumber_wall;
   if (stats) *stats = st;
   return u;
 }

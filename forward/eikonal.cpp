@@ -23,6 +23,7 @@
 #include <memory>
 #include <thread>
 #include <iterator>
+#include <utility>
 #include <vector>
 
 
@@ -493,29 +494,52 @@ struct Renumbered {
   std::vector<int> old_of; ///< new node id -> given node id
 };
 
+/// Per node: whether an active tet holds it.
+std::vector<unsigned char> active_nodes(const Tets& T, const TetMetrics& m, long nv) {
+  std::vector<unsigned char> active(static_cast<std::size_t>(nv), 0);
+  for (long t = 0; t < T.rows(); ++t)
+    if (!std::isnan(m(t, 0)))
+      for (int k = 0; k < 4; ++k) active[std::size_t(T(t, k))] = 1;
+  return active;
+}
+
+/// New node id -> given node id: active nodes first, each part in Morton order of position
+/// (ties: the given order).
 std::vector<int> locality_order(const Points& V, const Tets& T, const TetMetrics& m) {
   const long nv = V.rows();
-  std::vector<unsigned char> active(std::size_t(nv), 0);
-  for (long t = 0; t < T.rows(); ++t)
-    if (!m.row(t).hasNaN())
-      for (int k = 0; k < 4; ++k) active[std::size_t(T(t, k))] = 1;
-  const Eigen::RowVector3d lo = nv > 0 ? Eigen::RowVector3d(V.colwise().minCoeff()) : Eigen::RowVector3d::Zero();
-  const double span = nv > 0 ? std::max((V.colwise().maxCoeff() - V.colwise().minCoeff()).maxCoeff(), 1e-300) : 1;
-  std::vector<std::uint64_t> key(static_cast<std::size_t>(nv));
-  for (long i = 0; i < nv; ++i) {
-    std::uint64_t code = 0;
-    for (int d = 0; d < 3; ++d) {
-      const double q = std::clamp((V(i, d) - lo[d]) / span, 0.0, 1.0) * double(0x1fffff);
-      code |= spread3(std::uint64_t(q)) << d;
+  if (nv == 0) return {};
+  const std::vector<unsigned char> active = active_nodes(T, m, nv);
+  const Eigen::RowVector3d lo = V.colwise().minCoeff();
+  const double span = std::max((V.colwise().maxCoeff() - lo).maxCoeff(), 1e-300);
+  std::vector<std::pair<std::uint64_t, int>> key(static_cast<std::size_t>(nv));
+  tbb::parallel_for(tbb::blocked_range<long>(0, nv), [&](const tbb::blocked_range<long>& r) {
+    for (long i = r.begin(); i < r.end(); ++i) {
+      std::uint64_t code = std::uint64_t(!active[std::size_t(i)]) << 63;
+      for (int d = 0; d < 3; ++d)
+        code |= spread3(std::uint64_t(std::clamp((V(i, d) - lo[d]) / span, 0.0, 1.0) * double(0x1fffff))) << d;
+      key[std::size_t(i)] = {code, int(i)};
     }
-    key[std::size_t(i)] = code | std::uint64_t(!active[std::size_t(i)]) << 63;
-  }
-  std::vector<int> old_of(static_cast<std::size_t>(nv));
-  for (long i = 0; i < nv; ++i) old_of[std::size_t(i)] = int(i);
-  std::sort(old_of.begin(), old_of.end(), [&](int a, int b) {
-    return key[std::size_t(a)] != key[std::size_t(b)] ? key[std::size_t(a)] < key[std::size_t(b)] : a < b;
   });
+  tbb::parallel_sort(key.begin(), key.end()); // the keys are distinct: the same order at any thread count
+  std::vector<int> old_of(static_cast<std::size_t>(nv));
+  for (long i = 0; i < nv; ++i) old_of[std::size_t(i)] = key[std::size_t(i)].second;
   return old_of;
+}
+
+/// Given tet -> new tet: grouped by their smallest new vertex id (a counting sort, so ties
+/// keep the given order).
+std::vector<long> tet_order(const Tets& T, const std::vector<int>& new_of) {
+  const long nt = T.rows();
+  std::vector<long> at(static_cast<std::size_t>(nt)), start(new_of.size() + 1, 0);
+  for (long t = 0; t < nt; ++t) {
+    int f = new_of[std::size_t(T(t, 0))];
+    for (int k = 1; k < 4; ++k) f = std::min(f, new_of[std::size_t(T(t, k))]);
+    at[std::size_t(t)] = f;
+    ++start[std::size_t(f) + 1];
+  }
+  for (std::size_t i = 0; i + 1 < start.size(); ++i) start[i + 1] += start[i];
+  for (long t = 0; t < nt; ++t) at[std::size_t(t)] = start[std::size_t(at[std::size_t(t)])]++;
+  return at;
 }
 
 Renumbered renumber(const Points& V, const Tets& T, const TetMetrics& m, const Eigen::VectorXd& initial,
@@ -528,23 +552,16 @@ Renumbered renumber(const Points& V, const Tets& T, const TetMetrics& m, const E
   r.V.resize(nv, 3);
   r.initial.resize(nv);
   for (long i = 0; i < nv; ++i) r.V.row(i) = V.row(r.old_of[std::size_t(i)]), r.initial[i] = initial[r.old_of[std::size_t(i)]];
-  // Tets by their smallest new vertex id (a counting sort: stable, so ties keep the given order).
-  std::vector<long> start(std::size_t(nv) + 1, 0);
-  std::vector<int> first(static_cast<std::size_t>(nt));
-  for (long t = 0; t < nt; ++t) {
-    int f = std::numeric_limits<int>::max();
-    for (int k = 0; k < 4; ++k) f = std::min(f, new_of[std::size_t(T(t, k))]);
-    first[std::size_t(t)] = f;
-    ++start[std::size_t(f) + 1];
-  }
-  for (long i = 0; i < nv; ++i) start[std::size_t(i) + 1] += start[std::size_t(i)];
+  const std::vector<long> at = tet_order(T, new_of);
   r.T.resize(nt, 4);
   r.m.resize(nt, 6);
-  for (long t = 0; t < nt; ++t) {
-    const long n = start[std::size_t(first[std::size_t(t)])]++;
-    for (int k = 0; k < 4; ++k) r.T(n, k) = new_of[std::size_t(T(t, k))];
-    r.m.row(n) = m.row(t);
-  }
+  tbb::parallel_for(tbb::blocked_range<long>(0, nt), [&](const tbb::blocked_range<long>& b) {
+    for (long t = b.begin(); t < b.end(); ++t) {
+      const long n = at[std::size_t(t)];
+      for (int k = 0; k < 4; ++k) r.T(n, k) = new_of[std::size_t(T(t, k))];
+      for (int k = 0; k < 6; ++k) r.m(n, k) = m(t, k);
+    }
+  });
   r.o = o;
   for (std::size_t i = 0; i < o.initial_source.size(); ++i)
     r.o.initial_source[i] = o.initial_source[std::size_t(r.old_of[i])];

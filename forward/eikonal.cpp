@@ -526,20 +526,23 @@ std::vector<int> locality_order(const Points& V, const Tets& T, const TetMetrics
   return old_of;
 }
 
-/// Given tet -> new tet: grouped by their smallest new vertex id (a counting sort, so ties
+/// New tet -> given tet: grouped by their smallest new vertex id (a counting sort, so ties
 /// keep the given order).
 std::vector<long> tet_order(const Tets& T, const std::vector<int>& new_of) {
   const long nt = T.rows();
-  std::vector<long> at(static_cast<std::size_t>(nt)), start(new_of.size() + 1, 0);
-  for (long t = 0; t < nt; ++t) {
-    int f = new_of[std::size_t(T(t, 0))];
-    for (int k = 1; k < 4; ++k) f = std::min(f, new_of[std::size_t(T(t, k))]);
-    at[std::size_t(t)] = f;
-    ++start[std::size_t(f) + 1];
-  }
+  std::vector<int> first(static_cast<std::size_t>(nt));
+  std::vector<long> given(static_cast<std::size_t>(nt)), start(new_of.size() + 1, 0);
+  tbb::parallel_for(tbb::blocked_range<long>(0, nt), [&](const tbb::blocked_range<long>& r) {
+    for (long t = r.begin(); t < r.end(); ++t) {
+      int f = new_of[std::size_t(T(t, 0))];
+      for (int k = 1; k < 4; ++k) f = std::min(f, new_of[std::size_t(T(t, k))]);
+      first[std::size_t(t)] = f;
+    }
+  });
+  for (long t = 0; t < nt; ++t) ++start[std::size_t(first[std::size_t(t)]) + 1];
   for (std::size_t i = 0; i + 1 < start.size(); ++i) start[i + 1] += start[i];
-  for (long t = 0; t < nt; ++t) at[std::size_t(t)] = start[std::size_t(at[std::size_t(t)])]++;
-  return at;
+  for (long t = 0; t < nt; ++t) given[std::size_t(start[std::size_t(first[std::size_t(t)])]++)] = t;
+  return given;
 }
 
 Renumbered renumber(const Points& V, const Tets& T, const TetMetrics& m, const Eigen::VectorXd& initial,
@@ -552,12 +555,12 @@ Renumbered renumber(const Points& V, const Tets& T, const TetMetrics& m, const E
   r.V.resize(nv, 3);
   r.initial.resize(nv);
   for (long i = 0; i < nv; ++i) r.V.row(i) = V.row(r.old_of[std::size_t(i)]), r.initial[i] = initial[r.old_of[std::size_t(i)]];
-  const std::vector<long> at = tet_order(T, new_of);
+  const std::vector<long> given = tet_order(T, new_of);
   r.T.resize(nt, 4);
   r.m.resize(nt, 6);
   tbb::parallel_for(tbb::blocked_range<long>(0, nt), [&](const tbb::blocked_range<long>& b) {
-    for (long t = b.begin(); t < b.end(); ++t) {
-      const long n = at[std::size_t(t)];
+    for (long n = b.begin(); n < b.end(); ++n) {
+      const long t = given[std::size_t(n)];
       for (int k = 0; k < 4; ++k) r.T(n, k) = new_of[std::size_t(T(t, k))];
       for (int k = 0; k < 6; ++k) r.m(n, k) = m(t, k);
     }

@@ -3,6 +3,7 @@
 #include "forward/eikonal_stimuli.h"
 #include "geometry/atomic_file.h"
 #include "geometry/errors.h"
+#include "geometry/json_file.h"
 
 #include <nlohmann/json.hpp>
 
@@ -35,7 +36,7 @@ StimuliOnSubmesh stimuli_on_submesh(const std::string& stimuli_path, const Eigen
   // document is then re-read in its own key order, so that only the node ids change.
   const std::vector<StimulusSite> checked = read_stimuli(stimuli_path);
   const std::unordered_map<long, long> sub_of = inverse_map(point_parent, map_name);
-  nlohmann::ordered_json doc = nlohmann::ordered_json::parse(read_file(stimuli_path));
+  nlohmann::ordered_json doc = read_json_ordered(stimuli_path);
   StimuliOnSubmesh count;
   count.sites = checked.size();
   auto& sites = doc["sites"];

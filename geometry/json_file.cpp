@@ -30,14 +30,14 @@ const char* type_word(const nlohmann::json& j) {
   return "a number";
 }
 
-} // namespace
-
-nlohmann::json read_json(const std::string& path) {
+/// One parse for both JSON types (nlohmann::json sorts keys, ordered_json keeps them).
+template <class Json>
+Json parse_json_file(const std::string& path) {
   const std::string text = read_file(path);
   KeyTracker keys;
-  auto track = [&keys](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
-    using E = nlohmann::json::parse_event_t;
-    if (event == E::key) keys.last_key = parsed.get<std::string>();
+  auto track = [&keys](int, typename Json::parse_event_t event, Json& parsed) {
+    using E = typename Json::parse_event_t;
+    if (event == E::key) keys.last_key = parsed.template get<std::string>();
     else if (event == E::object_start || event == E::array_start) keys.stack.push_back(keys.last_key), keys.last_key.clear();
     else if (event == E::object_end || event == E::array_end) {
       if (!keys.stack.empty()) keys.stack.pop_back();
@@ -46,7 +46,7 @@ nlohmann::json read_json(const std::string& path) {
     return true;
   };
   try {
-    return nlohmann::json::parse(text, track);
+    return Json::parse(text, track);
   } catch (const nlohmann::json::parse_error& e) {
     throw FormatError(path, std::string("invalid JSON: ") + e.what());
   } catch (const nlohmann::json::exception& e) {
@@ -54,6 +54,14 @@ nlohmann::json read_json(const std::string& path) {
     throw FormatError(path, (where.empty() ? "" : where + ": ") +
                                 "number out of range (no double holds it)");
   }
+}
+
+} // namespace
+
+nlohmann::json read_json(const std::string& path) { return parse_json_file<nlohmann::json>(path); }
+
+nlohmann::ordered_json read_json_ordered(const std::string& path) {
+  return parse_json_file<nlohmann::ordered_json>(path);
 }
 
 JsonNode::JsonNode(std::string file, const nlohmann::json& value, std::string key_path)

@@ -13,6 +13,11 @@ namespace ecgtwin {
 /// JSON or holds a number no double can hold (1e999).
 nlohmann::json read_json(const std::string& path);
 
+/// The same parse with the same errors, keeping the file's key order: for rewriting a
+/// file whose content a typed reader has already checked with a few values changed, the
+/// other keys staying where they are.
+nlohmann::ordered_json read_json_ordered(const std::string& path);
+
 /// A node of a JSON file together with the file name and its key path, for checked access.
 class JsonNode {
 public:

@@ -10,7 +10,9 @@
 
 #include <tbb/parallel_invoke.h>
 
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <filesystem>
 
 namespace ecgtwin {
@@ -72,28 +74,37 @@ nlohmann::ordered_json write_halo(const std::string& dir, const HaloParts& p, co
   return j;
 }
 
+namespace {
+
+/// The keys of halo.json that write_halo and attach_reference write (the file is ours: any
+/// other key is refused).
+const std::vector<std::string> halo_json_keys = {
+    "units", "centre", "radius", "clearance", "radius_choice", "boundary", "reference_clearance", "kept_tissues",
+    "halo_tissues", "carve", "halo_tag", "heart_tags", "model", "files", "counts", "reference"};
+const std::vector<std::string> halo_file_keys = {
+    "outer", "heart", "outer_cache", "heart_cache", "cache_format", "boundary", "outer_point_map",
+    "outer_cell_map", "heart_point_map", "heart_cell_map", "index_map_format", "reference"};
+
+} // namespace
+
 HaloDir read_halo_dir(const std::string& path) {
   const nlohmann::json j = read_json(path);
+  const JsonNode root(path, j);
+  root.require_object(halo_json_keys);
+  const JsonNode files = root.at("files");
+  files.require_object(halo_file_keys);
   HaloDir d;
   d.json_path = path;
   d.ball = read_halo(path);
-  auto num = [&](const char* key) {
-    if (!j.contains(key) || !j[key].is_number()) throw FormatError(path, std::string("missing or non-numeric \"") + key + "\"");
-    return j[key].get<double>();
-  };
-  d.clearance = num("clearance");
-  d.halo_tag = int(num("halo_tag"));
-  if (!j.contains("files") || !j["files"].is_object()) throw FormatError(path, "missing \"files\"");
+  d.clearance = root.at("clearance").number(0, HUGE_VAL);
+  d.halo_tag = int(root.at("halo_tag").integer(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
   const auto dir = std::filesystem::path(path).parent_path();
-  auto file = [&](const char* key) {
-    if (!j["files"].contains(key) || !j["files"][key].is_string()) throw FormatError(path, std::string("missing \"files\".\"") + key + "\"");
-    return (dir / j["files"][key].get<std::string>()).string();
-  };
+  auto file = [&](const char* key) { return (dir / files.at(key).string()).string(); };
   // A part from its binary copy if the folder has one for the VTU file as it is now (the same
   // size), else from the VTU file; both parts at once (one after the other at --threads 1).
   auto part = [&](const char* key, const char* cache_key, TetMesh& out) {
     const std::string vtu = file(key);
-    if (j["files"].contains(cache_key)) {
+    if (files.has(cache_key)) {
       const std::string bin = file(cache_key);
       std::error_code ec;
       const auto bytes = std::filesystem::file_size(staged_name(vtu), ec);
@@ -126,8 +137,9 @@ HaloDir read_halo_dir(const std::string& path) {
   d.boundary_triangles.resize(d.boundary.F.rows(), 3);
   for (long f = 0; f < d.boundary.F.rows(); ++f)
     for (int k = 0; k < 3; ++k) d.boundary_triangles(f, k) = d.boundary_points(d.boundary.F(f, k));
-  d.boundary_edge = j["boundary"].value("mean_edge", 0.0);
-  if (j["files"].contains("reference")) d.reference = file("reference");
+  const JsonNode boundary = root.at("boundary");
+  d.boundary_edge = boundary.has("mean_edge") ? boundary.at("mean_edge").number(0, HUGE_VAL) : 0.0;
+  if (files.has("reference")) d.reference = file("reference");
   return d;
 }
 

@@ -107,8 +107,10 @@ HaloReference make_reference(const HaloDir& halo, const TagTable& table, const R
                              RemeshReport& report);
 
 /// Writes DIR/reference.bin (write_reference) and adds it to DIR/halo.json ("files"."reference"
-/// and a "reference" entry: counts, min dihedral, method), rewritten atomically.
-void attach_reference(const std::string& halo_json, const HaloReference& ref, const RemeshReport& report);
+/// and a "reference" entry: counts, min dihedral, method), rewritten atomically; returns
+/// the document written. The file must be one read_halo_dir has accepted.
+nlohmann::ordered_json attach_reference(const std::string& halo_json, const HaloReference& ref,
+                                        const RemeshReport& report);
 
 /// A quality summary as JSON (tets, dihedral extremes, volumes, radius-edge maximum and
 /// percentiles, min-dihedral histogram); used by quality.json and halo.json.

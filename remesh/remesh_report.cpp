@@ -2,6 +2,7 @@
 #include "remesh/remesh.h"
 
 #include "geometry/atomic_file.h"
+#include "geometry/json_file.h"
 
 #include <filesystem>
 
@@ -64,10 +65,12 @@ nlohmann::ordered_json report_json(const RemeshReport& r) {
   return j;
 }
 
-void attach_reference(const std::string& halo_json, const HaloReference& ref, const RemeshReport& r) {
+nlohmann::ordered_json attach_reference(const std::string& halo_json, const HaloReference& ref,
+                                        const RemeshReport& r) {
   const auto dir = std::filesystem::path(halo_json).parent_path();
   write_reference((dir / "reference.bin").string(), ref);
-  nlohmann::ordered_json j = nlohmann::ordered_json::parse(read_file(halo_json));
+  // read_halo_dir has checked the file; it is re-read in its key order, only two entries added.
+  nlohmann::ordered_json j = read_json_ordered(halo_json);
   j["files"]["reference"] = "reference.bin";
   j["reference"] = {{"file", "reference.bin"},
                     {"what", "the halo mesh of the unmoved heart, which remesh morphs (docs/remesh.md)"},
@@ -78,6 +81,7 @@ void attach_reference(const std::string& halo_json, const HaloReference& ref, co
                     {"points", ref.mesh.V.rows()}, {"tets", ref.mesh.T.rows()}, {"min_dihedral_deg", r.final.min_dihedral},
                     {"method", r.method}, {"seconds", r.seconds_total}};
   write_atomically(halo_json, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
+  return j;
 }
 
 } // namespace ecgtwin

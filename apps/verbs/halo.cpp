@@ -68,8 +68,7 @@ void verb_halo(CLI::App& app) {
       RemeshReport r;
       try {  // the folder is complete without it: remesh then uses Gmsh
         const HaloReference ref = make_reference(read_halo_dir(path), table, RemeshOptions{}, r);
-        attach_reference(path, ref, r);
-        j = nlohmann::ordered_json::parse(read_file(path));
+        j = attach_reference(path, ref, r);
         std::snprintf(line, sizeof line, "reference halo mesh: %ld tets, min dihedral %.2f deg (%s), %.1f s", long(ref.mesh.T.rows()), r.final.min_dihedral, r.method.c_str(), r.seconds_total);
         log(*c, "halo", line);
       } catch (const AlgorithmError& e) {

@@ -34,46 +34,59 @@ template <class T> void put(std::ostream& os, const T* p, size_t n) {
 }
 
 
-// The displacement of the free points (local ids >= nb) that extends `ub` (the displacement
-// of points [ns, nb); points [0, ns) do not move) harmonically with element weights
-// 1 / volume: for each tet, K_e = vol * (1 / vol) * G G^T with G the P1 basis gradients.
-// Conjugate gradients with a Jacobi preconditioner (Eigen, single-threaded: deterministic).
-Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, const MorphOptions& o, MorphReport& r) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const long nfree = m.V.rows() - nb;
-  Points U = Points::Zero(nfree, 3);
-  if (nfree == 0) return U;
-  // Rows assembled point by point over the incident tets (in tet order: deterministic; rows in
-  // parallel, each row's sums in the same order at any thread count) straight into A's CSR
-  // arrays; the element matrices are recomputed per incidence instead of stored (1.1M 4x4
-  // matrices at paper size cost more in fresh memory than in arithmetic).
+// The element matrix of tet t for the harmonic extension with weights 1 / volume:
+// vol * (1 / vol) * G G^T with G the P1 basis gradients; `vol` gets the tet's volume.
+Eigen::Matrix4d extension_element(const RegionMesh& m, long t, double& vol) {
+  Eigen::Matrix<double, 4, 3> G;
+  tet_gradients(m.V.row(m.T(t, 0)).transpose(), m.V.row(m.T(t, 1)).transpose(), m.V.row(m.T(t, 2)).transpose(),
+                m.V.row(m.T(t, 3)).transpose(), G, vol);
+  return G * G.transpose();
+}
+
+// The tets incident to each point, in tet order: those of point v are
+// tets[start[v] .. start[v + 1]). AlgorithmError if a tet is inverted (checked in parallel,
+// reported for the first in tet order).
+struct PointTets {
+  std::vector<int> start, tets;
+};
+
+PointTets incident_tets(const RegionMesh& m) {
   const long nt = m.T.rows(), nv = m.V.rows();
-  auto element = [&](long t, double& vol) {
-    Eigen::Matrix<double, 4, 3> G;
-    tet_gradients(m.V.row(m.T(t, 0)).transpose(), m.V.row(m.T(t, 1)).transpose(), m.V.row(m.T(t, 2)).transpose(),
-                  m.V.row(m.T(t, 3)).transpose(), G, vol);
-    const Eigen::Matrix4d K = G * G.transpose();  // vol * (1 / vol) * G G^T
-    return K;
-  };
   std::vector<char> inverted(static_cast<size_t>(nt), 0);
   tbb::parallel_for(tbb::blocked_range<long>(0, nt, 4096), [&](const tbb::blocked_range<long>& range) {
     for (long t = range.begin(); t < range.end(); ++t) {
       double vol = 0;
-      element(t, vol);
+      extension_element(m, t, vol);
       inverted[size_t(t)] = !(vol > 0);
     }
   });
-  std::vector<int> start(size_t(nv) + 1, 0), inc(size_t(nt) * 4);
+  PointTets pt{std::vector<int>(size_t(nv) + 1, 0), std::vector<int>(size_t(nt) * 4)};
   for (long t = 0; t < nt; ++t) {
     if (inverted[size_t(t)]) throw AlgorithmError("morph: tet " + std::to_string(t) + " is inverted before a solve");
-    for (int k = 0; k < 4; ++k) ++start[size_t(m.T(t, k)) + 1];
+    for (int k = 0; k < 4; ++k) ++pt.start[size_t(m.T(t, k)) + 1];
   }
-  for (long v = 0; v < nv; ++v) start[size_t(v) + 1] += start[size_t(v)];
-  {
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (long t = 0; t < nt; ++t)
-      for (int k = 0; k < 4; ++k) inc[size_t(fill[size_t(m.T(t, k))]++)] = int(t);
-  }
+  for (long v = 0; v < nv; ++v) pt.start[size_t(v) + 1] += pt.start[size_t(v)];
+  std::vector<int> fill(pt.start.begin(), pt.start.end() - 1);
+  for (long t = 0; t < nt; ++t)
+    for (int k = 0; k < 4; ++k) pt.tets[size_t(fill[size_t(m.T(t, k))]++)] = int(t);
+  return pt;
+}
+
+// The harmonic extension's linear system over the free points (local ids >= nb): A x = rhs,
+// one right-hand side column per coordinate, the fixed points [ns, nb) moved by `ub` and
+// points [0, ns) not moving.
+struct ExtensionSystem {
+  Eigen::SparseMatrix<double, Eigen::RowMajor> A;
+  Eigen::MatrixXd rhs;
+};
+
+// Rows assembled point by point over the incident tets (in tet order: deterministic; rows in
+// parallel, each row's sums in the same order at any thread count) straight into A's CSR
+// arrays; the element matrices are recomputed per incidence instead of stored (1.1M 4x4
+// matrices at paper size cost more in fresh memory than in arithmetic).
+ExtensionSystem assemble_extension(const RegionMesh& m, long ns, long nb, const Points& ub) {
+  const long nfree = m.V.rows() - nb;
+  const PointTets pt = incident_tets(m);
   // The free neighbours (columns) of free point i, sorted, into `cols`; a per-thread stamp
   // array (nfree entries) marks those already listed in this call.
   struct Seen {
@@ -86,25 +99,24 @@ Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, 
     const long stamp = ++seen.stamp;
     const int v = int(nb + i);
     cols.clear();
-    for (int e = start[size_t(v)]; e < start[size_t(v) + 1]; ++e)
+    for (int e = pt.start[size_t(v)]; e < pt.start[size_t(v) + 1]; ++e)
       for (int k = 0; k < 4; ++k) {
-        const int c = m.T(inc[size_t(e)], k) - int(nb);
+        const int c = m.T(pt.tets[size_t(e)], k) - int(nb);
         if (c >= 0 && seen.at[size_t(c)] != stamp) seen.at[size_t(c)] = stamp, cols.push_back(c);
       }
     std::sort(cols.begin(), cols.end());
   };
-  Eigen::SparseMatrix<double, Eigen::RowMajor> A(nfree, nfree);
-  int* outer = A.outerIndexPtr();
+  ExtensionSystem sys{Eigen::SparseMatrix<double, Eigen::RowMajor>(nfree, nfree), Eigen::MatrixXd::Zero(nfree, 3)};
+  int* outer = sys.A.outerIndexPtr();
   outer[0] = 0;
   tbb::parallel_for(tbb::blocked_range<long>(0, nfree, 1024), [&](const tbb::blocked_range<long>& range) {
     std::vector<int> cols;
     for (long i = range.begin(); i < range.end(); ++i) columns(i, cols), outer[i + 1] = int(cols.size());
   });
   for (long i = 0; i < nfree; ++i) outer[i + 1] += outer[i];
-  A.resizeNonZeros(outer[nfree]);
-  int* inner = A.innerIndexPtr();
-  double* values = A.valuePtr();
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nfree, 3);
+  sys.A.resizeNonZeros(outer[nfree]);
+  int* inner = sys.A.innerIndexPtr();
+  double* values = sys.A.valuePtr();
   tbb::parallel_for(tbb::blocked_range<long>(0, nfree, 1024), [&](const tbb::blocked_range<long>& range) {
     std::vector<int> cols;
     for (long i = range.begin(); i < range.end(); ++i) {
@@ -113,12 +125,12 @@ Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, 
       const size_t base = size_t(outer[i]);
       std::copy(cols.begin(), cols.end(), inner + base);
       std::fill(values + base, values + base + cols.size(), 0.0);
-      for (int e = start[size_t(v)]; e < start[size_t(v) + 1]; ++e) {
-        const int t = inc[size_t(e)];
+      for (int e = pt.start[size_t(v)]; e < pt.start[size_t(v) + 1]; ++e) {
+        const int t = pt.tets[size_t(e)];
         int a = 0;
         while (m.T(t, a) != v) ++a;
         double vol = 0;
-        const Eigen::Matrix4d K = element(t, vol);
+        const Eigen::Matrix4d K = extension_element(m, t, vol);
         for (int b = 0; b < 4; ++b) {
           const int vb = m.T(t, b);
           const double k = K(a, b);
@@ -126,21 +138,34 @@ Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, 
             const auto c = std::lower_bound(cols.begin(), cols.end(), vb - int(nb)) - cols.begin();
             values[base + size_t(c)] += k;
           } else if (vb >= ns) {
-            rhs.row(i) -= k * ub.row(vb - ns);
+            sys.rhs.row(i) -= k * ub.row(vb - ns);
           }
         }
       }
     }
   });
+  return sys;
+}
+
+// The displacement of the free points (local ids >= nb) that extends `ub` (the displacement
+// of points [ns, nb); points [0, ns) do not move) harmonically with element weights
+// 1 / volume (assemble_extension). Conjugate gradients with a Jacobi preconditioner (Eigen,
+// single-threaded: deterministic).
+Points solve_extension(const RegionMesh& m, long ns, long nb, const Points& ub, const MorphOptions& o, MorphReport& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const long nfree = m.V.rows() - nb;
+  Points U = Points::Zero(nfree, 3);
+  if (nfree == 0) return U;
+  const ExtensionSystem sys = assemble_extension(m, ns, nb, ub);
   r.seconds_matrix += since(t0);
   const auto t1 = std::chrono::steady_clock::now();
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double, Eigen::RowMajor>, Eigen::Lower | Eigen::Upper> cg;
   cg.setTolerance(o.tolerance);
   cg.setMaxIterations(o.max_iterations);
-  cg.compute(A);
+  cg.compute(sys.A);
   if (cg.info() != Eigen::Success) throw AlgorithmError("morph: the displacement Laplacian could not be set up");
   for (int k = 0; k < 3; ++k) {
-    const Eigen::VectorXd x = cg.solve(rhs.col(k));
+    const Eigen::VectorXd x = cg.solve(sys.rhs.col(k));
     if (!x.allFinite()) throw AlgorithmError("morph: the displacement solve diverged");
     U.col(k) = x;
     r.cg_iterations = std::max(r.cg_iterations, long(cg.iterations()));

@@ -91,13 +91,13 @@ HaloDir read_halo_dir(const std::string& path) {
   const nlohmann::json j = read_json(path);
   const JsonNode root(path, j);
   root.require_object(halo_json_keys);
-  const JsonNode files = root.at("files");
-  files.require_object(halo_file_keys);
   HaloDir d;
   d.json_path = path;
   d.ball = read_halo(path);
   d.clearance = root.at("clearance").number(0, HUGE_VAL);
   d.halo_tag = int(root.at("halo_tag").integer(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+  const JsonNode files = root.at("files");
+  files.require_object(halo_file_keys);
   const auto dir = std::filesystem::path(path).parent_path();
   auto file = [&](const char* key) { return (dir / files.at(key).string()).string(); };
   // A part from its binary copy if the folder has one for the VTU file as it is now (the same

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <sstream>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
 struct Field {
@@ -121,4 +121,4 @@ void write_ap_template(const std::string& path, const ApTemplate& ap) {
   write_atomically(path, [&](std::ostream& os) { os << j.dump(1) << '\n'; });
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

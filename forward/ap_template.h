@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 /// Ventricular coordinates per MODEL node that the APD gradients act on (NaN: none).
 struct ApdCoordinates {
@@ -69,4 +69,4 @@ Eigen::VectorXd node_apds(const ApTemplate& ap, const Eigen::VectorXd& node_acti
 ApTemplate read_ap_template(const std::string& path);
 void write_ap_template(const std::string& path, const ApTemplate& ap);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

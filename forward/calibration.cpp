@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
 double unit(double v, double lo, double hi) { return std::min(1.0, std::max(0.0, (v - lo) / (hi - lo))); }
@@ -268,4 +268,4 @@ CalibrationResult calibrate(const CalibrationModel& m, const Ecg& beat_in,
   return r;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -33,7 +33,7 @@
 #include <string>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 /// Fiducial points of a 12-lead ECG (ms on its own time axis) and the T polarity per
 /// lead. The spatial velocity s(t) = √Σ(dVᵢ/dt)² marks the QRS (where s stays above 6 %
@@ -139,4 +139,4 @@ Ecg forward_ecg(const CalibrationModel& model, const CalibrationParameters& p,
 
 void write_fit_report(const std::string& path, const FitReport& report);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
 /// Centred moving average over n samples, per lead (shorter at the ends).
@@ -197,4 +197,4 @@ void write_fit_report(const std::string& path, const FitReport& r) {
   write_atomically(path, [&](std::ostream& os) { os << j.dump(1) << '\n'; });
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <unordered_map>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
 bool is_heart_muscle(const std::string& name) { return name == "myocardium" || name == "endocardium"; }
@@ -138,4 +138,4 @@ void fill_conductivity_tensors(const TetMesh& mesh, const TagTable& tags, const 
   }
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

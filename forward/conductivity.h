@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 struct Conductivities {
   std::map<std::string, double> tissue; ///< isotropic conductivity per tissue name, S/m
@@ -53,4 +53,4 @@ conductivity_tensors(const TetMesh& mesh, const TagTable& tags, const Conductivi
 void fill_conductivity_tensors(const TetMesh& mesh, const TagTable& tags, const Conductivities& c, HeartPart part,
                                Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor>& S);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

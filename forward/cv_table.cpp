@@ -9,7 +9,7 @@
 #include <cmath>
 #include <limits>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 CvTable default_cv_table() {
   CvTable t;
@@ -102,4 +102,4 @@ TetMetrics tet_metrics(const TetMesh& mesh, const TagTable& tags, const CvTable&
   return m;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

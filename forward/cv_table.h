@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 struct Velocities {
   double fibre = 0.6, sheet = 0.4, normal = 0.2; ///< mm/ms (= m/s), each > 0
@@ -49,4 +49,4 @@ void write_cv_table(const std::string& path, const CvTable& table);
 TetMetrics tet_metrics(const TetMesh& mesh, const TagTable& tags, const CvTable& cv,
                        const std::string& mesh_name);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 Eigen::MatrixXd electrode_potentials(const RowMatrix& W, const VmAt& vm, double duration_ms, double dt_ms) {
   if (!(dt_ms > 0) || !(duration_ms > 0)) throw UsageError("duration and time step must be positive");
@@ -41,4 +41,4 @@ Ecg twelve_leads(const std::vector<std::string>& names, const Eigen::MatrixXd& p
   return ecg;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

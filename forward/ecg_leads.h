@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 /// Fills `vm` (#H, mV) with the transmembrane voltage at time t (ms).
 using VmAt = std::function<void(double t_ms, Eigen::VectorXd& vm)>;
@@ -23,4 +23,4 @@ Eigen::MatrixXd electrode_potentials(const RowMatrix& W, const VmAt& vm, double 
 /// columns are ignored. Throws AlgorithmError naming the first missing electrode.
 Ecg twelve_leads(const std::vector<std::string>& names, const Eigen::MatrixXd& phi, double dt_ms);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -14,7 +14,7 @@
 #include <cmath>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
 /// φ (n × #E) with φ(k, e) = Σ_h W(e, h) V_m(h, k·dt): heart nodes in fixed groups and
@@ -166,4 +166,4 @@ Eigen::VectorXd read_model_activation(const std::string& path, const std::string
   return T;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -9,7 +9,7 @@
 #include "forward/lead_weights.h"
 #include "geometry/mesh.h"
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 struct EcgOptions {
   double duration_ms = 600; ///< from t = 0
@@ -43,4 +43,4 @@ ApdCoordinates apd_coordinates(const TetMesh& mesh, const Eigen::VectorXd& activ
 Eigen::VectorXd read_model_activation(const std::string& activation_path, const std::string& map_path,
                                       const LeadWeights& lw, ApdCoordinates* coords = nullptr);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -27,23 +27,23 @@
 #include <vector>
 
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
-using eikonal_detail::kInf;
-using eikonal_detail::LocalMin;
-using eikonal_detail::NodeFactor;
-using eikonal_detail::factor_correct;
-using eikonal_detail::source_distance;
-using eikonal_detail::Csr;
-using eikonal_detail::FrontBand;
-using eikonal_detail::TetGrams;
-using eikonal_detail::TetNodes;
-using eikonal_detail::median_height;
-using eikonal_detail::meeting_bands;
-using eikonal_detail::meeting_margins;
-using eikonal_detail::node_tets;
-using eikonal_detail::tet_grams;
+using detail::kInf;
+using detail::LocalMin;
+using detail::NodeFactor;
+using detail::factor_correct;
+using detail::source_distance;
+using detail::Csr;
+using detail::FrontBand;
+using detail::TetGrams;
+using detail::TetNodes;
+using detail::median_height;
+using detail::meeting_bands;
+using detail::meeting_margins;
+using detail::node_tets;
+using detail::tet_grams;
 
 constexpr int kOthers[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
 
@@ -76,7 +76,7 @@ private:
   HugeVector<NodeFactor> nf_;  ///< #V the source of each node's value (sources given)
   HugeVector<int> front_;      ///< #V the front of each node's value (−1: none)
   std::vector<int> front_of_;  ///< per source
-  eikonal_detail::FactorContext fctx_;
+  detail::FactorContext fctx_;
 
   std::vector<int> pending_, released_, waiting_;
   HugeVector<unsigned char> changed_;
@@ -202,7 +202,7 @@ int Solver::factored_bound(int t, const int* tv, const int* o3, const double* Tf
   const double r = nf_[i].s == s ? nf_[i].r : source_distance(o_.sources[std::size_t(s)], V_(i, 0), V_(i, 1), V_(i, 2));
   // (A candidate that cannot drop ui by more than the acceptance tolerance is discarded.)
   const double lb = lo + r;
-  if (!eikonal_detail::metric_close(&metrics_(t, 0), s, fctx_, fctx_.ray_scale)) return -1;
+  if (!detail::metric_close(&metrics_(t, 0), s, fctx_, fctx_.ray_scale)) return -1;
   return lb * (1 + o_.rel_tolerance) < ui - o_.abs_tolerance ? 1 : 0;
 }
 
@@ -223,17 +223,17 @@ void Solver::solve_face(int t, const TetNodes& tn, const double* Tf, double ui, 
   const int own = factored_ ? factored_bound(t, tv, o3, Tf, i, ui) : -1;
   if (own == 0 || (own < 0 && !(lower + tn.h[l] < bound))) return;
   ++evaluated;
-  const eikonal_detail::LocalGram lg = eikonal_detail::local_gram(K_->k[std::size_t(t)], l);
+  const detail::LocalGram lg = detail::local_gram(K_->k[std::size_t(t)], l);
   const int f[3] = {tv[o3[0]], tv[o3[1]], tv[o3[2]]};
   LocalMin c;
   int cs = -1;
   // One source in its own medium: the ray candidate first; where the ray from the source
   // crosses this face it is the factored minimum for u = 0 and the plain minimiser is not
   // solved (any face point is an admissible candidate, so the value stays an upper bound).
-  if (own == 1 && eikonal_detail::ray_candidate(c, lg, &metrics_(t, 0), &V_(i, 0), f, Tf, nf_[f[0]].s, fctx_)) {
+  if (own == 1 && detail::ray_candidate(c, lg, &metrics_(t, 0), &V_(i, 0), f, Tf, nf_[f[0]].s, fctx_)) {
     cs = nf_[f[0]].s;
   } else {
-    c = eikonal_detail::tet_update(lg, Tf[0], Tf[1], Tf[2], factored_ ? kInf : bound, face_rel);
+    c = detail::tet_update(lg, Tf[0], Tf[1], Tf[2], factored_ ? kInf : bound, face_rel);
     if (!factored_ && !(c.t < kInf)) return; // (the factored ray candidate may still exist)
     if (factored_) {
       // The skip bound compares with the node's value of the last round (not the live
@@ -615,4 +615,4 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
   return u;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

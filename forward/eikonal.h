@@ -11,7 +11,7 @@
 #include <array>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 /// #T by 6 inverse conduction tensors M = D⁻¹ per tet, ms²/mm² (D in (mm/ms)²), upper
 /// triangle in the order xx, xy, xz, yy, yz, zz. A row with a NaN marks a passive tet
@@ -110,4 +110,4 @@ Eigen::VectorXd solve_eikonal(const Points& V, const Tets& T, const TetMetrics& 
                               const Eigen::VectorXd& initial, const EikonalOptions& options = {},
                               EikonalStats* stats = nullptr);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

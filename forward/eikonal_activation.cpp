@@ -7,7 +7,7 @@
 #include <numeric>
 #include <sstream>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
 long find_root(std::vector<long>& p, long x) {
@@ -142,4 +142,4 @@ Activation compute_activation(const TetMesh& mesh, const TagTable& tags, const C
   return a;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

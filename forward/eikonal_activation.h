@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 /// Active nodes that no stimulus reaches, refused unless ActivationOptions::allow_unreached.
 struct UnreachedNodesError : AlgorithmError {
@@ -47,4 +47,4 @@ Activation compute_activation(const TetMesh& mesh, const TagTable& tags, const C
                               const std::vector<StimulusSite>& stimuli,
                               const ActivationOptions& options = {});
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

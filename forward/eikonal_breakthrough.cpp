@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <unordered_map>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 std::vector<BreakthroughSite> breakthrough_sites(const TetMesh& mesh, const TagTable& tags,
                                                  const Eigen::VectorXd& act, const BreakthroughOptions& o) {
@@ -64,4 +64,4 @@ std::vector<BreakthroughSite> breakthrough_sites(const TetMesh& mesh, const TagT
   return out;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

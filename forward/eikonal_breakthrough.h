@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 struct BreakthroughOptions {
   double radius_mm = 10; ///< a site is the earliest epicardial node within this distance
@@ -31,4 +31,4 @@ std::vector<BreakthroughSite> breakthrough_sites(const TetMesh& mesh, const TagT
                                                  const Eigen::VectorXd& activation,
                                                  const BreakthroughOptions& options = {});
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

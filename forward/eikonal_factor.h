@@ -10,7 +10,7 @@
 #include <cmath>
 #include <vector>
 
-namespace ecgtwin::eikonal_detail {
+namespace ecgtwin::forward::detail {
 
 /// The factor source of a node's value and the metric distance r = T0 − t to it (ms).
 struct NodeFactor {
@@ -238,4 +238,4 @@ inline int factor_correct(LocalMin& c, double best, const TetGram& K, const Loca
   return ray_candidate(c, lg, mt, x, f, Tf, s, fc) ? s : used;
 }
 
-} // namespace ecgtwin::eikonal_detail
+} // namespace ecgtwin::forward::detail

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-namespace ecgtwin::eikonal_detail {
+namespace ecgtwin::forward::detail {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -156,4 +156,4 @@ inline void face_distances2(const LocalGram& q, const double* w, double* out) {
   out[2] = std::max(q.Pcc - 2 * sc + Q, 0.0);
 }
 
-} // namespace ecgtwin::eikonal_detail
+} // namespace ecgtwin::forward::detail

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <vector>
 
-namespace ecgtwin::eikonal_detail {
+namespace ecgtwin::forward::detail {
 namespace {
 
 /// The fronts of the finite vertices of active tet t (−1 counts as a front of its own).
@@ -148,4 +148,4 @@ HugeVector<double> meeting_margins(const TetGrams& K, long ntets, long nv, doubl
   }
   return m;
 }
-} // namespace ecgtwin::eikonal_detail
+} // namespace ecgtwin::forward::detail

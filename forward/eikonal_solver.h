@@ -12,7 +12,7 @@
 #include <new>
 #include <vector>
 
-namespace ecgtwin::eikonal_detail {
+namespace ecgtwin::forward::detail {
 
 /// An uninitialised array of n trivial values in 2 MiB-aligned memory, marked for
 /// transparent huge pages on Linux: the big per-tet arrays then cost a few hundred page
@@ -53,7 +53,7 @@ struct alignas(32) TetNodes {
   float h[4];    ///< metric distance of each vertex to its opposite face's plane, ms
 };
 struct TetGrams {
-  BigArray<eikonal_detail::TetGram> k; ///< k11, k12, k13, k22, k23, k33
+  BigArray<detail::TetGram> k; ///< k11, k12, k13, k22, k23, k33
   BigArray<TetNodes> nodes;
   explicit TetGrams(std::size_t n) : k(n), nodes(n) {}
 };
@@ -84,4 +84,4 @@ std::vector<FrontBand> meeting_bands(const Csr& nt, const TetGrams& K, long ntet
 /// (EikonalOptions::meeting_margin).
 HugeVector<double> meeting_margins(const TetGrams& K, long ntets, long nv, double margin);
 
-} // namespace ecgtwin::eikonal_detail
+} // namespace ecgtwin::forward::detail

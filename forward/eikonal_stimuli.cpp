@@ -13,7 +13,7 @@
 #include <limits>
 #include <sstream>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
 double number(const std::string& path, const nlohmann::json& v, const std::string& where) {
@@ -187,4 +187,4 @@ StimulusInit stimulus_init(const std::vector<StimulusSite>& sites, const Points&
   return init;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

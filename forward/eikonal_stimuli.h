@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 struct StimulusSite {
   std::string name;
@@ -52,4 +52,4 @@ StimulusInit stimulus_init(const std::vector<StimulusSite>& sites, const Points&
                            const Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>& metrics,
                            const std::vector<char>& active, const std::string& stimuli_name);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

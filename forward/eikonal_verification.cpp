@@ -8,7 +8,7 @@
 #include <limits>
 #include <string>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
 // D⁻¹ of a fibre/sheet frame and its velocities, as a full symmetric matrix.
@@ -93,9 +93,9 @@ std::vector<BandError> band_errors(const Points& V, const Eigen::VectorXd& compu
   return b;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
 /// splitmix64: a small generator whose sequence is fixed by its definition.
@@ -223,9 +223,9 @@ Activation activate_fronts_case(const FrontsCase& c, const std::vector<int>& whi
   return compute_activation(c.mesh, default_tag_table(), cv, sites, o);
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
 bool on_grid(double x, double h) { return std::abs(x / h - std::round(x / h)) < 1e-9; }
@@ -306,4 +306,4 @@ LayeredError layered_error(const LayeredCase& c, const Eigen::VectorXd& computed
   return e;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

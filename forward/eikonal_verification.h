@@ -7,7 +7,7 @@
 
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 struct PointSource {
   Eigen::Vector3d x0{0, 0, 0};    ///< source, mm
@@ -46,12 +46,12 @@ std::vector<BandError> band_errors(const Points& V, const Eigen::VectorXd& compu
                                    const Eigen::VectorXd& exact, const Eigen::Vector3d& x0,
                                    double h, double skip = 3.0);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward
 
 #include "geometry/mesh.h"
 #include <cstdint>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 /// A generated multi-stimulus problem with an exact solution: a homogeneous anisotropic
 /// Kuhn-tet block, one random fibre/sheet frame, fibre/normal speed ratio in
@@ -98,9 +98,9 @@ FrontsScore fronts_score(const FrontsCase& c, const FrontsExact& e, const Eigen:
 /// a node site of its own onset; `factored` picks the scheme.
 Activation activate_fronts_case(const FrontsCase& c, const std::vector<int>& which, bool factored);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 /// A heterogeneous problem with an exact solution from Fermat's principle: the box
 /// [0, size] of Kuhn tets (cubes of edge h), an isotropic fast layer z < depth (speed
@@ -138,4 +138,4 @@ struct LayeredError {
 LayeredError layered_error(const LayeredCase& c, const Eigen::VectorXd& computed, const Eigen::VectorXd& exact,
                            double skip = 1.0);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -14,7 +14,7 @@
 #include <set>
 #include <nlohmann/json.hpp>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
 using json = nlohmann::json;
@@ -350,4 +350,4 @@ LeadWeights read_lead_weights(const std::string& json_path) {
   return lw;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 /// One electrode site as electrodes.json gives it (coords/electrode_sets.h writes it):
 /// {"electrodes": [{"name": "V1", "xyz": [x, y, z], "node": model_node_id, ...}]}.
@@ -73,4 +73,4 @@ void write_lead_weights(const std::string& json_path, const LeadWeights& lw);
 /// Reads them back; throws FormatError naming the file on any inconsistency.
 LeadWeights read_lead_weights(const std::string& json_path);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

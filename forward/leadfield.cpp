@@ -11,7 +11,7 @@
 #include <fstream>
 #include <string>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 namespace {
 
@@ -200,4 +200,4 @@ Eigen::Index find_tet(const Points& V, const Tets& T, const Eigen::Vector3d& x) 
   return -1;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 /// Bytes of memory a solver may use when SolverOptions::memory_limit_bytes is 0: the
 /// system's available memory (MemAvailable of /proc/meminfo), bounded by the cgroup's
@@ -65,4 +65,4 @@ Eigen::VectorXd dipole_rhs(const Points& V, const Tets& T, Eigen::Index t, const
 /// The tet containing point x (brute force, for tests and single queries), or -1.
 Eigen::Index find_tet(const Points& V, const Tets& T, const Eigen::Vector3d& x);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

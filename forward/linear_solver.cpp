@@ -13,7 +13,7 @@
 #include <unistd.h>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
 // Memory of the AMG set-up and CG per non-zero of the stiffness matrix (the hypre copy
@@ -206,4 +206,4 @@ std::unique_ptr<GroundedSolver> make_grounded_solver(const SparseMatrix& K, int 
   return std::make_unique<GroundedCholesky>(K, ground, o.memory_limit_bytes);
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 enum class SolverKind { automatic, cholmod, amg };
 
@@ -100,4 +100,4 @@ bool amg_solver_built();
 std::unique_ptr<GroundedSolver> make_grounded_solver(const SparseMatrix& K, int ground,
                                                      const SolverOptions& options = {});
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -11,7 +11,7 @@
 #include <limits>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
 /// |vol| G S Gᵀ of every listed tet, 16 values each (row-major 4x4), in parallel.
@@ -142,4 +142,4 @@ SparseMatrix assemble_stiffness_nonzero(const Points& V, const Tets& T, const Te
   return assemble_listed(V, T, S, nonzero);
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -5,7 +5,7 @@
 
 #include <Eigen/Sparse>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 using SparseMatrix = Eigen::SparseMatrix<double>; ///< column-major, int indices
 /// Per-tet 3x3 tensors, 9 values per tet, row-major (a 3x3 tensor per row).
@@ -25,4 +25,4 @@ SparseMatrix assemble_stiffness(const Points& V, const Tets& T, const Tensors& S
 /// product sums from +0, and adding a zero term never changes such a sum).
 SparseMatrix assemble_stiffness_nonzero(const Points& V, const Tets& T, const Tensors& S);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -9,7 +9,7 @@
 
 #include <unordered_map>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
 /// Model point id -> submesh point id. A map with a repeated model id is not a submesh's.
@@ -58,4 +58,4 @@ StimuliOnSubmesh stimuli_on_submesh(const std::string& stimuli_path, const Eigen
   return count;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -10,7 +10,7 @@
 #include <cstddef>
 #include <string>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 struct StimuliOnSubmesh {
   std::size_t sites = 0;       ///< sites in the file
@@ -32,4 +32,4 @@ StimuliOnSubmesh stimuli_on_submesh(const std::string& stimuli_path, const Eigen
                                     const std::string& map_name, const std::string& nodes_refer_to,
                                     const std::string& output_path);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

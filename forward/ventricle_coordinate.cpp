@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 namespace {
 
 bool has(const std::vector<int>& tags, int t) { return std::find(tags.begin(), tags.end(), t) != tags.end(); }
@@ -91,4 +91,4 @@ Eigen::VectorXd ventricle_coordinate(const TetMesh& m, const TagTable& tags) {
   return v;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

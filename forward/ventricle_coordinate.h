@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-namespace ecgtwin {
+namespace ecgtwin::forward {
 
 /// Per node v = d_L / (d_L + d_R), d_L and d_R the shortest edge-path lengths (mm, along
 /// the edges of the ventricular cells: myocardium, endocardium and the two ventricular
@@ -16,4 +16,4 @@ namespace ecgtwin {
 /// when the mesh has no cell of one of the two pools (`lv_blood`, `rv_blood` of `tags`).
 Eigen::VectorXd ventricle_coordinate(const TetMesh& mesh, const TagTable& tags);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::forward

@@ -114,7 +114,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string p = put("in.json", in);
   guarded([&] { ecgtwin::read_json(p); });
   guarded([&] { ecgtwin::read_tag_table(p); });
-  guarded([&] { ecgtwin::read_conductivities(p, ecgtwin::conductivity_table("study-a"), {"myocardium", "torso"}); });
+  guarded([&] { ecgtwin::forward::read_conductivities(p, ecgtwin::forward::conductivity_table("study-a"), {"myocardium", "torso"}); });
 #elif defined(FUZZ_arrays)
   // Input: one byte choosing the reader (.igb, .npy, .dat, .vtx), then the file.
   if (size < 1) return 0;

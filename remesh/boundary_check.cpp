@@ -12,7 +12,7 @@
 #include <iterator>
 #include <utility>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -106,4 +106,4 @@ BoundaryDiagnosis diagnose_region_boundary(const Points& P, const Tris& outside,
   return d;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 /// What is wrong with a region's boundary, each "" or one line naming the first case: its
 /// face, edge or point, where (mm) and on which surface (the outer boundary, then each
@@ -25,4 +25,4 @@ struct BoundaryDiagnosis {
 };
 BoundaryDiagnosis diagnose_region_boundary(const Points& P, const Tris& outside, const std::vector<Tris>& holes);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

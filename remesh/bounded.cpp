@@ -11,7 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 namespace {
 void write_all(int fd, const std::string& s) {
@@ -87,4 +87,4 @@ std::string run_bounded(const std::string& what, double seconds,
   return data.substr(1);
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

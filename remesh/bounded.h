@@ -5,7 +5,7 @@
 #include <functional>
 #include <string>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 /// Forks; the child runs `work` with stdout/stderr sent to /dev/null and returns its
 /// result bytes through a pipe. The child must not use TBB (only the forking thread
@@ -15,4 +15,4 @@ namespace ecgtwin {
 std::string run_bounded(const std::string& what, double seconds,
                         const std::function<std::string()>& work);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <numeric>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 namespace {
 using Edge = std::uint64_t;
@@ -270,4 +270,4 @@ CarveStats clean_region(const TetMesh& m, std::vector<char>& region, const std::
   }
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 struct CarveOptions {
   /// The region-side angle at every boundary edge (the sum of the dihedral angles at that
@@ -64,4 +64,4 @@ ManifoldDefects manifold_defects(const std::vector<std::array<int, 3>>& faces, l
 CarveStats clean_region(const TetMesh& m, std::vector<char>& region, const std::vector<char>& fixed,
                         const std::vector<char>& addable, const CarveOptions& options = {});
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

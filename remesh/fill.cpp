@@ -17,7 +17,7 @@
 #include <cstring>
 #include <numeric>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 const char* const gmsh_missing = "Gmsh is not available: ecgtwin was built without it (ECGTWIN_WITH_GMSH=OFF)";
 
@@ -284,4 +284,4 @@ RegionMesh fill_region_with_fallback(const Points& P, const Tris& outside, const
                        (diagnosis.nonmanifold.empty() ? std::string() : ", where " + diagnosis.nonmanifold) + ": " + failed);
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 struct FillOptions {
   int algorithm = 1;       ///< Gmsh Mesh.Algorithm3D: 1 Delaunay (default), 10 HXT, 4 Frontal
@@ -66,4 +66,4 @@ void canonicalize(RegionMesh& m, int n_fixed);
 std::string pack(const RegionMesh& m);
 RegionMesh unpack(const std::string& bytes);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <utility>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 namespace {
 std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
@@ -179,4 +179,4 @@ HaloParts carve_halo(const TetMesh& model, const TagTable& table, const HaloOpti
   return p;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 struct HaloOptions {
   double radius = 0;            ///< mm; > 0: the ball radius given, else chosen (below)
@@ -91,4 +91,4 @@ struct HaloDir {
 /// boundary's points are outer points bit for bit. FormatError naming the file and key.
 HaloDir read_halo_dir(const std::string& halo_json);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <memory>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 namespace {
 constexpr char kMagic[] = "ECGTWIN-TETMESH1";  // 16 bytes, no terminator written
@@ -101,4 +101,4 @@ TetMesh read_mesh_cache(const std::string& path, std::int64_t& source_bytes) {
   return m;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <string>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 
 /// Binary file (little-endian): "ECGTWIN-TETMESH1", int64 source_bytes, #V, #T, fibre rows,
@@ -26,4 +26,4 @@ void write_mesh_cache(const std::string& path, const TetMesh& mesh, std::int64_t
 /// inconsistent; IoError if it cannot be read. `source_bytes` receives the recorded size.
 TetMesh read_mesh_cache(const std::string& path, std::int64_t& source_bytes);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

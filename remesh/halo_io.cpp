@@ -15,7 +15,7 @@
 #include <limits>
 #include <filesystem>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 namespace {
 std::string join(const std::string& dir, const std::string& name) { return (std::filesystem::path(dir) / name).string(); }
@@ -143,4 +143,4 @@ HaloDir read_halo_dir(const std::string& path) {
   return d;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

@@ -17,7 +17,7 @@
 #include <numeric>
 #include <map>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -182,4 +182,4 @@ RegionMesh improve_halo(const RegionMesh& halo, int n_fixed, const Tris& boundar
   return m;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

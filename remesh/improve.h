@@ -8,7 +8,7 @@
 
 #include <vector>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 struct ImproveOptions {
   int iterations = 3;          ///< CGAL remeshing iterations
@@ -40,4 +40,4 @@ Shell make_shell(const Points& V, const Tets& T, const Eigen::VectorXi& to_halo,
 RegionMesh improve_halo(const RegionMesh& halo, int n_fixed, const Tris& boundary, const Tris& heart_F,
                         const Tris& outer_F, const std::vector<Shell>& shells, const ImproveOptions& options);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

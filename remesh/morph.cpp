@@ -19,7 +19,7 @@
 #include <cstring>
 #include <memory>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 namespace {
 constexpr char kMagic[] = "ECGTWIN-HALOREF1";   // version 1 (read only); 16 bytes, no terminator written
@@ -310,4 +310,4 @@ RegionMesh morph_halo(const HaloReference& ref, const Points& heart_surface, con
   return cur;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

@@ -17,7 +17,7 @@
 
 #include <string>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 /// A halo mesh tied to the ids of the parts it joins. Local point ids of `mesh`:
 /// [0, ns) the halo boundary points (outer ids `boundary_points`), [ns, ns + nh) the heart
@@ -78,4 +78,4 @@ struct MorphReport {
 RegionMesh morph_halo(const HaloReference& ref, const Points& heart_surface, const Tris& boundary,
                       const MorphOptions& options, MorphReport& report);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

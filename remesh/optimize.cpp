@@ -13,7 +13,7 @@
 #include <cstring>
 #include <limits>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 double tet_min_dihedral(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                         const Eigen::Vector3d& d) {
@@ -147,4 +147,4 @@ RegionMesh optimize_halo(const RegionMesh& halo, int n_frozen, const Tris& bound
   return m;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

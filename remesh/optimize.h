@@ -16,7 +16,7 @@
 
 #include <string>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 struct OptimizeOptions {
   double target_deg = 18;  ///< tets whose minimum dihedral angle is below this are worked on
@@ -61,4 +61,4 @@ RegionMesh optimize_halo(const RegionMesh& halo, int n_frozen, const Tris& bound
 double tet_min_dihedral(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                         const Eigen::Vector3d& d);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

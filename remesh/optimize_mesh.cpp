@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <limits>
 
-namespace ecgtwin::opt {
+namespace ecgtwin::remesh::opt {
 
 const int kOutward[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
 
@@ -236,4 +236,4 @@ bool improve_topology(DynMesh& m, int t, int max_ring, OptimizeReport& r, Journa
   return true;
 }
 
-} // namespace ecgtwin::opt
+} // namespace ecgtwin::remesh::opt

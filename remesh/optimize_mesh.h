@@ -8,7 +8,7 @@
 #include <array>
 #include <vector>
 
-namespace ecgtwin::opt {
+namespace ecgtwin::remesh::opt {
 
 using Tet = std::array<int, 4>;
 
@@ -59,4 +59,4 @@ bool smooth_point(DynMesh& m, int v, Journal* j = nullptr);
 /// kept (true) only if the worst quality over the touched tets rises above `old_min`.
 bool insert_point(DynMesh& m, int t, int max_ring, OptimizeReport& r);
 
-} // namespace ecgtwin::opt
+} // namespace ecgtwin::remesh::opt

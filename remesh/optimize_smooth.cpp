@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <limits>
 
-namespace ecgtwin::opt {
+namespace ecgtwin::remesh::opt {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -281,4 +281,4 @@ bool insert_point(DynMesh& m, int t, int max_ring, OptimizeReport& r) {
   return false;
 }
 
-} // namespace ecgtwin::opt
+} // namespace ecgtwin::remesh::opt

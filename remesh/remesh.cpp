@@ -11,7 +11,7 @@
 #include <optional>
 #include <cstring>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 namespace {
 RemeshCandidate named(const std::string& name, long tets = 0, double min_dihedral = 0, double seconds = 0) {
@@ -392,4 +392,4 @@ HaloReference make_reference(const HaloDir& halo, const TagTable& table, const R
   return ref;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

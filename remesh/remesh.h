@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 /// Where the initial halo mesh comes from: the morph of the halo folder's reference mesh
 /// (remesh/morph.h), Gmsh, or (automatic) the morph if the folder has a reference, with Gmsh
@@ -118,4 +118,4 @@ nlohmann::ordered_json quality_summary_json(const QualitySummary& s);
 
 nlohmann::ordered_json report_json(const RemeshReport& r);
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

@@ -6,7 +6,7 @@
 
 #include <filesystem>
 
-namespace ecgtwin {
+namespace ecgtwin::remesh {
 
 nlohmann::ordered_json quality_summary_json(const QualitySummary& s) {
   nlohmann::ordered_json j;
@@ -84,4 +84,4 @@ nlohmann::ordered_json attach_reference(const std::string& halo_json, const Halo
   return j;
 }
 
-} // namespace ecgtwin
+} // namespace ecgtwin::remesh

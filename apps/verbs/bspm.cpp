@@ -50,12 +50,12 @@ void verb_bspm(CLI::App& app) {
     for (const auto& s : o->at) o->bspm.extrema.push_back(forward::parse_lead_extremum(s));
     if (!o->series.empty() && !(o->bspm.series_dt_ms > 0)) o->bspm.series_dt_ms = o->bspm.ecg_dt_ms;
     if (o->series.empty()) o->bspm.series_dt_ms = 0;
-    o->bspm.solver.kind = parse_solver_kind(o->solver);
+    o->bspm.solver.kind = forward::parse_solver_kind(o->solver);
     o->bspm.solver.memory_limit_bytes = o->memory_gib * 1073741824.0;
-    const LeadWeights lw = read_lead_weights(o->weights);
-    const ApTemplate ap = o->ap.empty() ? ApTemplate{} : read_ap_template(o->ap);
-    ApdCoordinates coords; // transmural and apico-basal coordinates for the APD gradients
-    const Eigen::VectorXd T = read_model_activation(o->activation, o->map, lw, &coords);
+    const forward::LeadWeights lw = forward::read_lead_weights(o->weights);
+    const forward::ApTemplate ap = o->ap.empty() ? forward::ApTemplate{} : forward::read_ap_template(o->ap);
+    forward::ApdCoordinates coords; // transmural and apico-basal coordinates for the APD gradients
+    const Eigen::VectorXd T = forward::read_model_activation(o->activation, o->map, lw, &coords);
     const TetMesh model = read_mesh(o->model);
     const forward::BodySurfacePotentials b = forward::body_surface_potentials(model, tags, lw, T, ap, o->bspm, coords);
     forward::write_body_surface_potentials(c->output, o->series, b, lw, o->bspm);

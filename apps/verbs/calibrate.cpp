@@ -18,7 +18,7 @@ void verb_calibrate(CLI::App& app) {
   struct Opts {
     std::string model, weights, beat, stimuli, cv, ap, out_stimuli, out_cv, out_ap, out_ecg;
     bool fixed_sites = false;
-    CalibrationOptions cal;
+    forward::CalibrationOptions cal;
   };
   auto o = std::make_shared<Opts>();
   auto* sub = app.add_subcommand("calibrate", "Fit fascicle onsets/sites, conduction velocities and APD parameters "
@@ -56,14 +56,14 @@ void verb_calibrate(CLI::App& app) {
         !(o->cal.site_box_mm >= 0) || !(o->cal.onset_max_ms > 0))
       throw UsageError("calibrate: budgets >= 0, --cv-factor > 1, --site-box >= 0 and --max-onset > 0");
     const TetMesh mesh = read_mesh(o->model);
-    const LeadWeights lw = read_lead_weights(o->weights);
-    CalibrationModel m;
+    const forward::LeadWeights lw = forward::read_lead_weights(o->weights);
+    forward::CalibrationModel m;
     m.mesh = &mesh, m.weights = &lw;
     m.tags = c->tags.empty() ? default_tag_table() : read_tag_table(c->tags);
-    CalibrationParameters start;
-    start.sites = read_stimuli(o->stimuli);
-    start.cv = o->cv.empty() ? default_cv_table() : read_cv_table(o->cv);
-    start.ap = o->ap.empty() ? ApTemplate{} : read_ap_template(o->ap);
+    forward::CalibrationParameters start;
+    start.sites = forward::read_stimuli(o->stimuli);
+    start.cv = o->cv.empty() ? forward::default_cv_table() : forward::read_cv_table(o->cv);
+    start.ap = o->ap.empty() ? forward::ApTemplate{} : forward::read_ap_template(o->ap);
     const analysis::Ecg beat = analysis::read_ecg(o->beat);
     o->cal.move_sites = !o->fixed_sites;
     o->cal.seed = unsigned(c->seed);
@@ -72,13 +72,13 @@ void verb_calibrate(CLI::App& app) {
         std::fprintf(stderr, "calibrate: stage %d (%s), evaluation %ld: objective %.5f\n", stage,
                      stage == 1 ? "activation, QRS" : "repolarisation, T", evaluation, objective);
       };
-    const CalibrationResult r = calibrate(m, beat, start, o->cal);
-    write_stimuli(o->out_stimuli, r.parameters.sites);
-    write_cv_table(o->out_cv, r.parameters.cv);
-    write_ap_template(o->out_ap, r.parameters.ap);
+    const forward::CalibrationResult r = forward::calibrate(m, beat, start, o->cal);
+    forward::write_stimuli(o->out_stimuli, r.parameters.sites);
+    forward::write_cv_table(o->out_cv, r.parameters.cv);
+    forward::write_ap_template(o->out_ap, r.parameters.ap);
     if (!o->out_ecg.empty())
       write_atomically(o->out_ecg, [&](std::ostream& os) { analysis::write_ecg_csv(os, r.ecg); });
-    write_fit_report(c->output, r.report);
+    forward::write_fit_report(c->output, r.report);
     std::ostringstream s;
     s << "QRS " << r.report.qrs_model_ms << " ms (beat " << r.report.qrs_beat_ms << "), QT " << r.report.qt_model_ms
       << " ms (beat " << r.report.qt_beat_ms << "), median CC QRS " << r.report.median_cc(false) << ", T "

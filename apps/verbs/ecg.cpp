@@ -25,7 +25,7 @@ double ecg_memory_bytes(double n, double electrodes, double threads) {
 
 void verb_ecg(CLI::App& app) {
   auto c = std::make_shared<Common>();
-  struct Opts { std::string weights, activation, map, ap; EcgOptions ecg; };
+  struct Opts { std::string weights, activation, map, ap; forward::EcgOptions ecg; };
   auto o = std::make_shared<Opts>();
   auto* sub = app.add_subcommand("ecg", "12-lead ECG (CSV, mV) from lead weights, activation and the AP template");
   sub->add_option("--weights", o->weights, "lf.json from `ecgtwin leadfield`")->required();
@@ -57,12 +57,12 @@ void verb_ecg(CLI::App& app) {
       throw UsageError(line);
     };
     refuse_above_limit(9); // a 12-lead ECG needs at least 9 electrodes: refuse before reading anything
-    const LeadWeights lw = read_lead_weights(o->weights);
+    const forward::LeadWeights lw = forward::read_lead_weights(o->weights);
     refuse_above_limit(double(lw.W.rows()));
-    const ApTemplate ap = o->ap.empty() ? ApTemplate{} : read_ap_template(o->ap);
-    ApdCoordinates coords; // transmural and apico-basal coordinates for the APD gradients
-    const Eigen::VectorXd T = read_model_activation(o->activation, o->map, lw, &coords);
-    const analysis::Ecg e = simulate_ecg(lw, T, ap, o->ecg, coords);
+    const forward::ApTemplate ap = o->ap.empty() ? forward::ApTemplate{} : forward::read_ap_template(o->ap);
+    forward::ApdCoordinates coords; // transmural and apico-basal coordinates for the APD gradients
+    const Eigen::VectorXd T = forward::read_model_activation(o->activation, o->map, lw, &coords);
+    const analysis::Ecg e = forward::simulate_ecg(lw, T, ap, o->ecg, coords);
     write_atomically(c->output, [&](std::ostream& os) { analysis::write_ecg_csv(os, e); });
     log(*c, "ecg", "wrote " + c->output + " (" + std::to_string(e.samples()) + " samples)");
   });

@@ -15,11 +15,11 @@
 namespace ecgtwin::cli {
 
 namespace {
-Activation activation_or_hint(const TetMesh& mesh, const TagTable& tags, const CvTable& cv,
-                              const std::vector<StimulusSite>& sites, const ActivationOptions& o) {
+forward::Activation activation_or_hint(const TetMesh& mesh, const TagTable& tags, const forward::CvTable& cv,
+                              const std::vector<forward::StimulusSite>& sites, const forward::ActivationOptions& o) {
   try {
-    return compute_activation(mesh, tags, cv, sites, o);
-  } catch (const UnreachedNodesError& e) {
+    return forward::compute_activation(mesh, tags, cv, sites, o);
+  } catch (const forward::UnreachedNodesError& e) {
     throw AlgorithmError(std::string(e.what()) + " (--allow-unreached)");
   }
 }
@@ -53,18 +53,18 @@ void verb_eikonal(CLI::App& app) {
   sub->callback([=] {
     const auto threads = apply_threads(*c);
     const TagTable tags = c->tags.empty() ? default_tag_table() : read_tag_table(c->tags);
-    const CvTable table = cv->empty() ? default_cv_table() : read_cv_table(*cv, tissue_names(tags));
-    const auto sites = read_stimuli(*stimuli);
+    const forward::CvTable table = cv->empty() ? forward::default_cv_table() : forward::read_cv_table(*cv, tissue_names(tags));
+    const auto sites = forward::read_stimuli(*stimuli);
     TetMesh mesh = read_mesh(*mesh_path);
-    ActivationOptions o;
+    forward::ActivationOptions o;
     o.allow_unreached = *allow;
     o.mesh_name = *mesh_path;
     o.stimuli_name = *stimuli;
     o.factored = *scheme == "factored";
     const auto start = std::chrono::steady_clock::now();
-    const Activation a = activation_or_hint(mesh, tags, table, sites, o);
+    const forward::Activation a = activation_or_hint(mesh, tags, table, sites, o);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const auto sites_epi = breakthrough_sites(mesh, tags, a.time);
+    const auto sites_epi = forward::breakthrough_sites(mesh, tags, a.time);
     mesh.point_data["activation"] = a.time;
     write_mesh(c->output, mesh);
     if (!dat->empty()) write_dat(*dat, a.time);

@@ -18,17 +18,17 @@ namespace ecgtwin::cli {
 
 namespace {
 // carve_halo, its errors worded with this verb's flags.
-HaloParts carve(const TetMesh& model, const TagTable& table, const HaloOptions& o) {
+remesh::HaloParts carve(const TetMesh& model, const TagTable& table, const remesh::HaloOptions& o) {
   static const std::map<std::string, std::string> flag{
       {"radius", "--radius"}, {"max_translation", "--max-translation"}, {"max_rotation", "--max-rotation"},
       {"max_scale", "--max-scale"}, {"margin", "--margin"}, {"clearance", "--clearance"},
       {"carve.min_wedge", "--min-wedge"}, {"keep_tissues", "--keep-tissues"}};
   try {
-    return carve_halo(model, table, o);
-  } catch (const HaloOptionError& e) {
+    return remesh::carve_halo(model, table, o);
+  } catch (const remesh::HaloOptionError& e) {
     const auto f = flag.find(e.field);
     throw UsageError("halo: " + (f == flag.end() ? e.field : f->second) + " must be " + e.requirement);
-  } catch (const CarveNotCleanError& e) {
+  } catch (const remesh::CarveNotCleanError& e) {
     throw AlgorithmError(std::string(e.what()) + "; try another --radius or --min-wedge");
   }
 }
@@ -37,7 +37,7 @@ HaloParts carve(const TetMesh& model, const TagTable& table, const HaloOptions& 
 void verb_halo(CLI::App& app) {
   auto c = std::make_shared<Common>();
   auto input = std::make_shared<std::string>();
-  auto o = std::make_shared<HaloOptions>();
+  auto o = std::make_shared<remesh::HaloOptions>();
   auto no_reference = std::make_shared<bool>(false);
   auto* sub = app.add_subcommand("halo", "Split a model into the outer part, the heart and the halo (the non-kept cells in a ball around the heart, with a clean boundary) and write halo.json");
   add_input(sub, *input, "MODEL", "Whole model (heart and torso)");
@@ -60,15 +60,15 @@ void verb_halo(CLI::App& app) {
     o->keep_tissues.erase(std::remove(o->keep_tissues.begin(), o->keep_tissues.end(), std::string()), o->keep_tissues.end());
     const TagTable table = c->tags.empty() ? default_tag_table() : read_tag_table(c->tags);
     const TetMesh model = read_mesh(*input);
-    const HaloParts p = carve(model, table, *o);
-    auto j = write_halo(c->output, p, *input, table);
+    const remesh::HaloParts p = carve(model, table, *o);
+    auto j = remesh::write_halo(c->output, p, *input, table);
     char line[300];
     if (!*no_reference) {
       const std::string path = (std::filesystem::path(c->output) / "halo.json").string();
-      RemeshReport r;
+      remesh::RemeshReport r;
       try {  // the folder is complete without it: remesh then uses Gmsh
-        const HaloReference ref = make_reference(read_halo_dir(path), table, RemeshOptions{}, r);
-        j = attach_reference(path, ref, r);
+        const remesh::HaloReference ref = remesh::make_reference(remesh::read_halo_dir(path), table, remesh::RemeshOptions{}, r);
+        j = remesh::attach_reference(path, ref, r);
         std::snprintf(line, sizeof line, "reference halo mesh: %ld tets, min dihedral %.2f deg (%s), %.1f s", long(ref.mesh.T.rows()), r.final.min_dihedral, r.method.c_str(), r.seconds_total);
         log(*c, "halo", line);
       } catch (const AlgorithmError& e) {

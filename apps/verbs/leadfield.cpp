@@ -31,7 +31,7 @@ void verb_leadfield(CLI::App& app) {
     std::vector<std::string> remove;
     std::string save_conductivity;
     std::string solver = "auto";
-    double tol = SolverOptions{}.rel_tol, memory_gib = 0;
+    double tol = forward::SolverOptions{}.rel_tol, memory_gib = 0;
     std::vector<std::pair<std::string, std::string>> sets;
   };
   auto o = std::make_shared<Opts>();
@@ -62,26 +62,26 @@ void verb_leadfield(CLI::App& app) {
   sub->callback([c, o] {
     const auto limit = apply_threads(*c);
     const TagTable tags = c->tags.empty() ? default_tag_table() : read_tag_table(c->tags);
-    Conductivities cond = conductivity_table(o->table);
-    if (!o->file.empty()) cond = read_conductivities(o->file, cond, tissue_names(tags));
-    remove_tissues(cond, o->remove);
+    forward::Conductivities cond = forward::conductivity_table(o->table);
+    if (!o->file.empty()) cond = forward::read_conductivities(o->file, cond, tissue_names(tags));
+    forward::remove_tissues(cond, o->remove);
     const TetMesh model = read_mesh(o->model);
     check_heart_fibres(model, tags, o->model);
-    const auto sites = read_electrode_sites(o->electrodes);
-    LeadFieldOptions lo;
+    const auto sites = forward::read_electrode_sites(o->electrodes);
+    forward::LeadFieldOptions lo;
     lo.reference = o->reference;
-    lo.solver.kind = parse_solver_kind(o->solver);
+    lo.solver.kind = forward::parse_solver_kind(o->solver);
     lo.solver.rel_tol = o->tol;
     lo.solver.memory_limit_bytes = o->memory_gib * 1073741824.0;
-    std::vector<std::vector<ElectrodeSite>> sets = {sites};
-    for (const auto& [electrodes, output] : o->sets) sets.push_back(read_electrode_sites(electrodes));
+    std::vector<std::vector<forward::ElectrodeSite>> sets = {sites};
+    for (const auto& [electrodes, output] : o->sets) sets.push_back(forward::read_electrode_sites(electrodes));
     log(*c, "leadfield", std::to_string(model.V.rows()) + " nodes, " + std::to_string(sites.size()) + " electrodes");
-    const std::vector<LeadWeights> all = compute_lead_weight_sets(model, tags, cond, sets, lo);
-    const LeadWeights& lw = all.front();
+    const std::vector<forward::LeadWeights> all = forward::compute_lead_weight_sets(model, tags, cond, sets, lo);
+    const forward::LeadWeights& lw = all.front();
     log(*c, "leadfield", "solver " + lw.solver);
-    for (size_t s = 1; s < all.size(); ++s) write_lead_weights(o->sets[s - 1].second, all[s]);
-    write_lead_weights(c->output, lw);
-    if (!o->save_conductivity.empty()) write_conductivities(o->save_conductivity, cond);
+    for (size_t s = 1; s < all.size(); ++s) forward::write_lead_weights(o->sets[s - 1].second, all[s]);
+    forward::write_lead_weights(c->output, lw);
+    if (!o->save_conductivity.empty()) forward::write_conductivities(o->save_conductivity, cond);
     log(*c, "leadfield", "wrote " + c->output + " (" + std::to_string(lw.W.rows()) + " x " +
                              std::to_string(lw.W.cols()) + ")");
   });

@@ -20,18 +20,18 @@ namespace ecgtwin::cli {
 namespace {
 struct Args {
   std::string halo, heart, quality;
-  RemeshOptions options;
+  remesh::RemeshOptions options;
   std::string algorithm = "delaunay", initial = "auto";
   std::vector<std::string> gmsh_set;
 };
 
 // remesh_variant, its errors worded with this verb's flags.
-TetMesh remesh(HaloDir&& halo, const TetMesh& heart, const TagTable& table, const RemeshOptions& o, RemeshReport& r) {
+TetMesh remesh(remesh::HaloDir&& halo, const TetMesh& heart, const TagTable& table, const remesh::RemeshOptions& o, remesh::RemeshReport& r) {
   try {
-    return remesh_variant(std::move(halo), heart, table, o, r);  // the outer part is not copied
-  } catch (const NoReferenceError& e) {
+    return remesh::remesh_variant(std::move(halo), heart, table, o, r);  // the outer part is not copied
+  } catch (const remesh::NoReferenceError& e) {
     throw UsageError("remesh: --initial morph needs a halo folder with a reference mesh (ecgtwin halo without --no-reference): " + e.halo_json);
-  } catch (const QualityFloorError& e) {
+  } catch (const remesh::QualityFloorError& e) {
     throw AlgorithmError(e.message("--min-dihedral"));
   }
 }
@@ -70,7 +70,7 @@ void verb_remesh(CLI::App& app) {
   sub->callback([c, a, json_opt] {
     const auto threads = apply_threads(*c);
     a->options.fill.algorithm = a->algorithm == "hxt" ? 10 : 1;
-    a->options.initial = a->initial == "morph" ? InitialMesh::morph : a->initial == "gmsh" ? InitialMesh::gmsh : InitialMesh::automatic;
+    a->options.initial = a->initial == "morph" ? remesh::InitialMesh::morph : a->initial == "gmsh" ? remesh::InitialMesh::gmsh : remesh::InitialMesh::automatic;
     if (a->options.morph.max_steps < 1) throw UsageError("--morph-steps must be >= 1");
     if (a->options.iterations < 0) throw UsageError("--iterations must be >= 0");
     for (const auto& kv : a->gmsh_set) {
@@ -83,17 +83,17 @@ void verb_remesh(CLI::App& app) {
     const TagTable table = c->tags.empty() ? default_tag_table() : read_tag_table(c->tags);
     const auto t0 = std::chrono::steady_clock::now();
     auto seconds = [](std::chrono::steady_clock::time_point t) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count(); };
-    HaloDir halo;
+    remesh::HaloDir halo;
     TetMesh heart;
     // The halo folder and the moved heart at once (one after the other at --threads 1).
-    tbb::parallel_invoke([&] { halo = read_halo_dir(a->halo); }, [&] { heart = read_mesh(a->heart); });
-    RemeshReport r;
+    tbb::parallel_invoke([&] { halo = remesh::read_halo_dir(a->halo); }, [&] { heart = read_mesh(a->heart); });
+    remesh::RemeshReport r;
     r.seconds_read = seconds(t0);
     const TetMesh m = remesh(std::move(halo), heart, table, a->options, r);
     const auto t1 = std::chrono::steady_clock::now();
     write_mesh(c->output, m);
     r.seconds_write = seconds(t1);
-    const auto j = report_json(r);
+    const auto j = remesh::report_json(r);
     if (!a->quality.empty()) write_atomically(a->quality, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
     else if (json_opt->count()) std::cout << j.dump(2) << '\n';
     char line[300];

@@ -33,9 +33,9 @@ void verb_sources(CLI::App& app) {
   sub->callback([=] {
     const auto threads = apply_threads(*c);
     if (extension_of(c->output) != "igb") throw UsageError(c->output + ": the output must be an .igb file");
-    const ApTemplate ap = ap_path->empty() ? ApTemplate{} : read_ap_template(*ap_path);
+    const forward::ApTemplate ap = ap_path->empty() ? forward::ApTemplate{} : forward::read_ap_template(*ap_path);
     Eigen::VectorXd act;
-    ApdCoordinates coords; // from the activation mesh; a .dat has none (the gradients must be 0)
+    forward::ApdCoordinates coords; // from the activation mesh; a .dat has none (the gradients must be 0)
     if (extension_of(*act_path) == "dat") {
       act = read_dat(*act_path);
     } else {
@@ -44,7 +44,7 @@ void verb_sources(CLI::App& app) {
       if (it == m.point_data.end() || it->second.cols() != 1)
         throw FormatError(*act_path, "no point data 'activation' (1 component); run `ecgtwin eikonal` first");
       act = it->second.col(0);
-      coords = apd_coordinates(m, act);
+      coords = forward::apd_coordinates(m, act);
     }
     if (!heart->empty()) {
       const TetMesh h = read_mesh(*heart);

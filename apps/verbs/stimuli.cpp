@@ -38,7 +38,7 @@ void verb_stimuli(CLI::App& app) {
     check_input_file(a->map);
     const Eigen::VectorXi point_parent = read_index_map(a->map);
     const std::string refer_to = a->refer_to.empty() ? submesh_name_of(a->map) : a->refer_to;
-    const StimuliOnSubmesh n = stimuli_on_submesh(a->stimuli, point_parent, a->map, refer_to, c->output);
+    const forward::StimuliOnSubmesh n = forward::stimuli_on_submesh(a->stimuli, point_parent, a->map, refer_to, c->output);
     log(*c, "stimuli", "wrote " + c->output + ": " + std::to_string(n.node_sites) + " of " +
                            std::to_string(n.sites) + " sites renumbered, " + std::to_string(n.nodes_kept) + " of " +
                            std::to_string(n.nodes_in) + " nodes on " + refer_to);

@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int n = std::stoi(argv[1]);
-  double size = 20, ball = 2.5, rel_tol = -1, window_scale = EikonalOptions{}.window_scale;
+  double size = 20, ball = 2.5, rel_tol = -1, window_scale = forward::EikonalOptions{}.window_scale;
   int threads = 0;
   std::string write, scheme = "factored";
   for (int a = 2; a + 1 < argc; a += 2) {
@@ -46,19 +46,19 @@ int main(int argc, char** argv) {
   bo.size = Eigen::Vector3d::Constant(size);
   const TetMesh m = make_block(bo);
   const double h = size / n;
-  PointSource p;
+  forward::PointSource p;
   p.x0 = Eigen::Vector3d::Constant(size / 2);
   p.fibre = Eigen::Vector3d(1, 2, 3).normalized();
   p.sheet = Eigen::Vector3d(-2, 1, 0.5);
-  const Eigen::VectorXd exact = exact_point_source(m.V, p);
-  const Eigen::VectorXd init = point_source_initial(m.V, p, ball * h);
+  const Eigen::VectorXd exact = forward::exact_point_source(m.V, p);
+  const Eigen::VectorXd init = forward::point_source_initial(m.V, p, ball * h);
   const auto t0 = std::chrono::steady_clock::now();
-  const TetMetrics metrics = uniform_metrics(m.T.rows(), p);
-  EikonalStats st;
-  EikonalOptions eo = scheme == "plain" ? EikonalOptions{} : point_source_factored(p, init);
+  const forward::TetMetrics metrics = forward::uniform_metrics(m.T.rows(), p);
+  forward::EikonalStats st;
+  forward::EikonalOptions eo = scheme == "plain" ? forward::EikonalOptions{} : forward::point_source_factored(p, init);
   if (rel_tol >= 0) eo.rel_tolerance = rel_tol;
   eo.window_scale = window_scale;
-  const Eigen::VectorXd t = solve_eikonal(m.V, m.T, metrics, init, eo, &st);
+  const Eigen::VectorXd t = forward::solve_eikonal(m.V, m.T, metrics, init, eo, &st);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json j;
   j["units"] = {{"time", "ms"}, {"length", "mm"}, {"wall", "s"}, {"setup_cpu", "s"}, {"solve_cpu", "s"}, {"setup_wall", "s"}, {"solve_wall", "s"}, {"bands", "edge lengths"}};
@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
   j["rounds"] = st.rounds;
   j["updates_per_node"] = double(st.updates) / double(m.V.rows());
   j["max_exact"] = exact.maxCoeff();
-  for (const auto& b : band_errors(m.V, t, exact, p.x0, h))
+  for (const auto& b : forward::band_errors(m.V, t, exact, p.x0, h))
     j["bands"].push_back({{"lo", b.lo}, {"hi", b.hi < 0 ? "all" : (std::isinf(b.hi) ? "inf" : std::to_string(int(b.hi)))},
                           {"count", b.count}, {"max_rel", b.max_rel}, {"mean_rel", b.mean_rel},
                           {"max_abs", b.max_abs}, {"min_signed_rel", b.min_signed_rel},
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
         .write(reinterpret_cast<const char*>(m.V.data()), m.V.size() * sizeof(double));
     std::ofstream(write + ".tets.i32", std::ios::binary)
         .write(reinterpret_cast<const char*>(m.T.data()), m.T.size() * sizeof(int));
-    const auto mt = metric_from_velocities(p.fibre, p.sheet, p.vf, p.vs, p.vn);
+    const auto mt = forward::metric_from_velocities(p.fibre, p.sheet, p.vf, p.vs, p.vn);
     nlohmann::json q = {{"units", {{"x0", "mm"}, {"metric_inverse", "ms^2/mm^2"}}},
                         {"x0", {p.x0.x(), p.x0.y(), p.x0.z()}}, {"edge", h}, {"ball_edges", ball},
                         {"nodes", m.V.rows()}, {"tets", m.T.rows()},

@@ -38,9 +38,9 @@ int main(int argc, char** argv) {
                         {"problem", "12 x 8 x 6 mm, isotropic 2.0 m/s for z < 2 mm, 0.6 m/s above, point stimulus at (3, 4, 1) mm"}};
   double prev = 0, prev_h = 0;
   for (const double h : hs) {
-    const LayeredCase c = layered_case({12, 8, 6}, h, 2, 2.0, 0.6, {3, 4, 1});
-    EikonalStats st;
-    const LayeredError e = layered_error(c, solve_layered_case(c, factored, &st), layered_exact(c));
+    const forward::LayeredCase c = forward::layered_case({12, 8, 6}, h, 2, 2.0, 0.6, {3, 4, 1});
+    forward::EikonalStats st;
+    const forward::LayeredError e = forward::layered_error(c, forward::solve_layered_case(c, factored, &st), forward::layered_exact(c));
     nlohmann::json j = {{"h", h}, {"nodes", e.nodes}, {"slow_nodes", e.slow_nodes}, {"max_abs", e.max_abs},
                         {"max_rel", e.max_rel}, {"slow_max_abs", e.slow_max_abs}, {"min_signed", e.min_signed},
                         {"solve_cpu", st.solve_cpu}};

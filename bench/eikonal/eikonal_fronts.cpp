@@ -21,13 +21,13 @@ using namespace ecgtwin;
 
 namespace {
 
-Eigen::VectorXd activate(const FrontsCase& c, const std::vector<int>& which, bool factored, EikonalStats* st) {
-  const Activation a = activate_fronts_case(c, which, factored);
+Eigen::VectorXd activate(const forward::FrontsCase& c, const std::vector<int>& which, bool factored, forward::EikonalStats* st) {
+  const forward::Activation a = forward::activate_fronts_case(c, which, factored);
   if (st) *st = a.stats;
   return a.time;
 }
 
-nlohmann::json bands_json(const std::vector<BandError>& bands) {
+nlohmann::json bands_json(const std::vector<forward::BandError>& bands) {
   nlohmann::json j = nlohmann::json::array();
   for (const auto& b : bands)
     j.push_back({{"lo", b.lo}, {"hi", b.hi < 0 ? "all" : (std::isinf(b.hi) ? "inf" : std::to_string(int(b.hi)))},
@@ -74,15 +74,15 @@ int main(int argc, char** argv) {
   for (long seed = first; seed < first + count; ++seed)
     for (double h : hs) {
       const int ns = stimuli > 0 ? stimuli : int(1 + seed % 8);
-      const FrontsCase c = fronts_case(std::uint64_t(seed), size, h, ns, ratio);
-      const FrontsExact e = fronts_exact(c);
+      const forward::FrontsCase c = forward::fronts_case(std::uint64_t(seed), size, h, ns, ratio);
+      const forward::FrontsExact e = forward::fronts_exact(c);
       std::vector<int> all(ns);
       for (int k = 0; k < ns; ++k) all[k] = k;
-      EikonalStats st;
+      forward::EikonalStats st;
       const auto w0 = std::chrono::steady_clock::now();
       const Eigen::VectorXd t = activate(c, all, factored, &st);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-      const FrontsScore s = fronts_score(c, e, t);
+      const forward::FrontsScore s = forward::fronts_score(c, e, t);
       nlohmann::json j = {{"seed", seed}, {"h", h}, {"nodes", s.nodes}, {"stimuli", ns},
                           {"ratio", c.vf / c.vn}, {"velocities", {c.vf, c.vs, c.vn}},
                           {"onsets", c.onsets}, {"early", s.early}, {"worst_early_rel", s.worst_early_rel},

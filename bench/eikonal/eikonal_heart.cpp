@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   int threads = 0, repeat = 1;
-  const EikonalOptions defaults;
+  const forward::EikonalOptions defaults;
   double window_scale = defaults.window_scale;
   int meeting_rings = defaults.meeting_rings;
   double meeting_margin = defaults.meeting_margin;
@@ -51,8 +51,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<tbb::global_control> gc;
   if (threads > 0) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
   const TetMesh mesh = read_mesh(argv[1]);
-  const auto sites = read_stimuli(argv[2]);
-  ActivationOptions o;
+  const auto sites = forward::read_stimuli(argv[2]);
+  forward::ActivationOptions o;
   o.factored = factored;
   o.eikonal.window_scale = window_scale;
   o.eikonal.meeting_rings = meeting_rings;
@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   for (int r = 0; r < repeat; ++r) {
     const std::clock_t c0 = std::clock();
     const auto w0 = std::chrono::steady_clock::now();
-    const Activation a = compute_activation(mesh, default_tag_table(), default_cv_table(), sites, o);
+    const forward::Activation a = forward::compute_activation(mesh, default_tag_table(), forward::default_cv_table(), sites, o);
     const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
     const double n = double(std::max(1L, a.active_nodes));

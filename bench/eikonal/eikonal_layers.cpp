@@ -43,12 +43,12 @@ Solved solve(double h, bool factored) {
     m.tag[t] = z < 2 ? 14 : 1; // endocardium : myocardium (default tag table)
   }
   const long i = std::lround(2 / h), j = std::lround(4 / h), k = std::lround(5 / h);
-  StimulusSite site;
+  forward::StimulusSite site;
   site.name = "point";
   site.nodes = {i + long(bo.nx + 1) * (j + long(bo.ny + 1) * k)};
-  ActivationOptions o;
+  forward::ActivationOptions o;
   o.factored = factored;
-  return {bo.nx, bo.ny, bo.nz, compute_activation(m, default_tag_table(), default_cv_table(), {site}, o).time};
+  return {bo.nx, bo.ny, bo.nz, forward::compute_activation(m, default_tag_table(), forward::default_cv_table(), {site}, o).time};
 }
 
 } // namespace

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   for (int a = 1; a < argc; ++a) levels.push_back(std::stoi(argv[a]));
   if (levels.empty()) levels = {16, 32, 64};
   const double size = 10;
-  PointSource p;
+  forward::PointSource p;
   p.x0 = Eigen::Vector3d::Constant(5);
   p.fibre = Eigen::Vector3d(1, 2, 3).normalized();
   p.sheet = Eigen::Vector3d(-2, 1, 0.5);
@@ -34,10 +34,10 @@ int main(int argc, char** argv) {
       o.size = Eigen::Vector3d::Constant(size);
       const TetMesh m = make_block(o);
       const double h = size / n;
-      const Eigen::VectorXd init = point_source_initial(m.V, p, 2.5 * h);
-      const EikonalOptions eo = scheme == "plain" ? EikonalOptions{} : point_source_factored(p, init);
-      const Eigen::VectorXd t = solve_eikonal(m.V, m.T, uniform_metrics(m.T.rows(), p), init, eo);
-      const Eigen::VectorXd ex = exact_point_source(m.V, p);
+      const Eigen::VectorXd init = forward::point_source_initial(m.V, p, 2.5 * h);
+      const forward::EikonalOptions eo = scheme == "plain" ? forward::EikonalOptions{} : forward::point_source_factored(p, init);
+      const Eigen::VectorXd t = forward::solve_eikonal(m.V, m.T, forward::uniform_metrics(m.T.rows(), p), init, eo);
+      const Eigen::VectorXd ex = forward::exact_point_source(m.V, p);
       double sum = 0, mx = 0, ab = 0;
       long c = 0;
       for (long i = 0; i < m.V.rows(); ++i) {

@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   const int batches = argc > 3 ? std::atoi(argv[3]) : 1;
   const std::string solver_list = argc > 4 ? argv[4] : "amg,cholmod";
   const Eigen::Index B = argc > 5 ? std::atoi(argv[5]) : 8;
-  const double rel_tol = argc > 6 ? std::atof(argv[6]) : SolverOptions{}.rel_tol;
+  const double rel_tol = argc > 6 ? std::atof(argv[6]) : forward::SolverOptions{}.rel_tol;
   std::vector<std::string> solvers;
   for (size_t a = 0, b; a <= solver_list.size(); a = b + 1) {
     b = solver_list.find(',', a);
@@ -71,15 +71,15 @@ int main(int argc, char** argv) {
     m.fibre.row(t) = Eigen::RowVector3d(-std::sin(a), std::cos(a), 0.3).normalized();
   }
   const TagTable tags = default_tag_table();
-  const Conductivities cond = conductivity_table("study-a");
+  const forward::Conductivities cond = forward::conductivity_table("study-a");
   nlohmann::json out;
   out["units"] = {{"time", "s"}, {"memory", "GiB"}};
   out["nodes"] = m.V.rows();
   out["tets"] = m.T.rows();
 
   double w0 = now(), c0 = cpu();
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, cond, HeartPart::bulk));
-  const SparseMatrix Ki = assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, cond, HeartPart::intra));
+  const forward::SparseMatrix K = forward::assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, cond, forward::HeartPart::bulk));
+  const forward::SparseMatrix Ki = forward::assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, cond, forward::HeartPart::intra));
   out["assembly"] = {{"wall", now() - w0}, {"cpu", cpu() - c0}};
   // Nine electrodes on the faces of the block (surface nodes).
   auto node_at = [&](double x, double y, double z) {
@@ -92,31 +92,31 @@ int main(int argc, char** argv) {
   const double assembly_cpu = cpu() - c0;
   // The 600 ms ECG and the forward-solve alternative, with the first solver before the
   // others are set up (so that only one solver is in memory at a time).
-  auto ecg_and_forward = [&](const GroundedSolver& solver, const Eigen::MatrixXd& Z) {
+  auto ecg_and_forward = [&](const forward::GroundedSolver& solver, const Eigen::MatrixXd& Z) {
     // Lead weights of the heart and a synthetic activation (a front from one corner, 80 ms).
-    LeadWeights lw;
+    forward::LeadWeights lw;
     lw.electrodes = {"R", "L", "F", "V1", "V2", "V3", "V4", "V5", "V6"};
     std::set<int> hs;
     for (Eigen::Index t = 0; t < m.T.rows(); ++t)
       if (m.tag[t] == 1) for (int a = 0; a < 4; ++a) hs.insert(m.T(t, a));
     lw.heart_nodes.assign(hs.begin(), hs.end());
-    lw.W = lead_weights(Z, Ki, lw.heart_nodes);
+    lw.W = forward::lead_weights(Z, Ki, lw.heart_nodes);
     Eigen::VectorXd act = Eigen::VectorXd::Constant(m.V.rows(), NAN);
     const Eigen::RowVector3d corner = (c - Eigen::Vector3d::Constant(half)).transpose();
     for (int h : lw.heart_nodes) act[h] = (m.V.row(h) - corner).norm() / (2 * std::sqrt(3.0) * half) * 80.0;
     out["heart_nodes"] = lw.heart_nodes.size();
-    EcgOptions eo; // 600 ms at 1 ms
-    ApTemplate block_ap; // the block has no transmural or apico-basal coordinates
+    forward::EcgOptions eo; // 600 ms at 1 ms
+    forward::ApTemplate block_ap; // the block has no transmural or apico-basal coordinates
     block_ap.transmural_ms = 0;
     block_ap.apicobasal_ms = 0;
     w0 = now(), c0 = cpu();
-    const Ecg ecg = simulate_ecg(lw, act, block_ap, eo);
+    const Ecg ecg = forward::simulate_ecg(lw, act, block_ap, eo);
     const double t_ecg = now() - w0, t_ecg_cpu = cpu() - c0;
     out["ecg_600ms_lead_weights"] = {{"wall", t_ecg}, {"cpu", t_ecg_cpu}, {"samples", ecg.samples()},
                                      {"II_max_mv", ecg.mv.col(1).maxCoeff()}};
 
     // The alternative: one forward solve per sample, B samples per solve call.
-    const ApTemplate& ap = block_ap;
+    const forward::ApTemplate& ap = block_ap;
     const double tmin = 0;
     Eigen::MatrixXd vm = Eigen::MatrixXd::Constant(m.V.rows(), B, ap.rest);
     double check = 0;
@@ -142,20 +142,20 @@ int main(int argc, char** argv) {
   };
   Eigen::MatrixXd Z; // the first solver's lead fields
   for (const std::string& name : solvers) {
-    SolverOptions so;
-    so.kind = parse_solver_kind(name);
+    forward::SolverOptions so;
+    so.kind = forward::parse_solver_kind(name);
     so.rel_tol = rel_tol;
     w0 = now(), c0 = cpu();
-    auto s = make_grounded_solver(K, el[0], so);
+    auto s = forward::make_grounded_solver(K, el[0], so);
     const double setup_wall = now() - w0, setup_cpu = cpu() - c0;
     w0 = now(), c0 = cpu();
-    Eigen::MatrixXd z = lead_fields(*s, el);
+    Eigen::MatrixXd z = forward::lead_fields(*s, el);
     const double solve_wall = now() - w0, solve_cpu = cpu() - c0;
     nlohmann::json r = {{"setup", {{"wall", setup_wall}, {"cpu", setup_cpu}}},
                         {"nine_solves", {{"wall", solve_wall}, {"cpu", solve_cpu}}},
                         {"setup_and_nine_solves_cpu_with_assembly", assembly_cpu + setup_cpu + solve_cpu},
                         {"peak_gib_so_far", peak_gib()}};
-    if (auto* a = dynamic_cast<const GroundedAmg*>(s.get())) {
+    if (auto* a = dynamic_cast<const forward::GroundedAmg*>(s.get())) {
       r["max_cg_iterations"] = a->last_iterations();
       r["rel_tol"] = rel_tol;
     }

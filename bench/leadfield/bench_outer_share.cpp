@@ -80,12 +80,12 @@ TetMesh paper_like_block(int n, Eigen::Index& outer) {
   return m;
 }
 
-std::vector<ElectrodeSite> block_electrodes(const TetMesh& m) {
+std::vector<forward::ElectrodeSite> block_electrodes(const TetMesh& m) {
   const double L = m.V.col(0).maxCoeff();
   std::vector<Eigen::Vector3d> at = {{0, L / 2, 0.8 * L}, {L, L / 2, 0.8 * L}, {L / 2, L / 2, 0}};
   for (int k = 0; k < 6; ++k) at.emplace_back(0.3 * L + 0.08 * L * k, 0, 0.5 * L);
   const char* names[] = {"R", "L", "F", "V1", "V2", "V3", "V4", "V5", "V6"};
-  std::vector<ElectrodeSite> sites;
+  std::vector<forward::ElectrodeSite> sites;
   for (size_t e = 0; e < at.size(); ++e) sites.push_back({names[e], at[e], -1});
   return sites;
 }
@@ -103,19 +103,19 @@ TetMesh cell_range(const TetMesh& m, Eigen::Index begin, Eigen::Index end) {
 /// CPU of the conductivity tensors and the stiffness assembly of both matrices (bulk
 /// and intracellular) over a mesh, as compute_lead_weight_sets makes them; the least of
 /// 3 repeats of each (the first run of an allocation pays its page faults).
-json assembly_cpu(const TetMesh& m, const TagTable& tags, const Conductivities& c) {
+json assembly_cpu(const TetMesh& m, const TagTable& tags, const forward::Conductivities& c) {
   double tensors = 1e30, k = 1e30, ki = 1e30;
   Eigen::Index nnz = 0;
   for (int r = 0; r < 3; ++r) {
     double c0 = cpu();
-    const Tensors Sb = conductivity_tensors(m, tags, c, HeartPart::bulk);
-    const Tensors Si = conductivity_tensors(m, tags, c, HeartPart::intra);
+    const forward::Tensors Sb = conductivity_tensors(m, tags, c, forward::HeartPart::bulk);
+    const forward::Tensors Si = conductivity_tensors(m, tags, c, forward::HeartPart::intra);
     tensors = std::min(tensors, cpu() - c0);
     c0 = cpu();
-    const SparseMatrix K = assemble_stiffness(m.V, m.T, Sb);
+    const forward::SparseMatrix K = forward::assemble_stiffness(m.V, m.T, Sb);
     k = std::min(k, cpu() - c0);
     c0 = cpu();
-    const SparseMatrix Ki = assemble_stiffness_nonzero(m.V, m.T, Si);
+    const forward::SparseMatrix Ki = forward::assemble_stiffness_nonzero(m.V, m.T, Si);
     ki = std::min(ki, cpu() - c0);
     nnz = K.nonZeros();
   }
@@ -125,28 +125,28 @@ json assembly_cpu(const TetMesh& m, const TagTable& tags, const Conductivities& 
 /// One lead-field call's phases in the order compute_lead_weight_sets runs them, each
 /// timed once in this fresh process (so each pays its first-touch page faults as the
 /// verb does), with the AMG solver.
-json call_phases(const TetMesh& m, const TagTable& tags, const Conductivities& c,
-                 const std::vector<ElectrodeSite>& sites, const SolverOptions& so) {
+json call_phases(const TetMesh& m, const TagTable& tags, const forward::Conductivities& c,
+                 const std::vector<forward::ElectrodeSite>& sites, const forward::SolverOptions& so) {
   json j;
   double c0 = cpu();
   std::vector<int> nodes;
-  LeadFieldOptions lo;
-  for (const long n : place_electrode_nodes(m, sites, lo)) nodes.push_back(int(n));
+  forward::LeadFieldOptions lo;
+  for (const long n : forward::place_electrode_nodes(m, sites, lo)) nodes.push_back(int(n));
   j["place_electrodes"] = cpu() - c0;
   c0 = cpu();
-  Tensors Si = conductivity_tensors(m, tags, c, HeartPart::bulk); // the bulk field first, as the verb
+  forward::Tensors Si = conductivity_tensors(m, tags, c, forward::HeartPart::bulk); // the bulk field first, as the verb
   j["tensors_bulk"] = cpu() - c0;
   c0 = cpu();
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, Si);
+  const forward::SparseMatrix K = forward::assemble_stiffness(m.V, m.T, Si);
   j["assemble_K"] = cpu() - c0;
   c0 = cpu();
-  fill_conductivity_tensors(m, tags, c, HeartPart::intra, Si);
+  forward::fill_conductivity_tensors(m, tags, c, forward::HeartPart::intra, Si);
   j["tensors_intra"] = cpu() - c0;
   c0 = cpu();
-  const SparseMatrix Ki = assemble_stiffness_nonzero(m.V, m.T, Si);
+  const forward::SparseMatrix Ki = forward::assemble_stiffness_nonzero(m.V, m.T, Si);
   j["assemble_Ki"] = cpu() - c0;
   c0 = cpu();
-  const auto solver = make_grounded_solver(K, nodes[0], so);
+  const auto solver = forward::make_grounded_solver(K, nodes[0], so);
   j["solver_setup"] = cpu() - c0;
   c0 = cpu();
   std::vector<int> heart;
@@ -155,7 +155,7 @@ json call_phases(const TetMesh& m, const TagTable& tags, const Conductivities& c
                           heart.push_back(m.T(t, 3));
   std::sort(heart.begin(), heart.end());
   heart.erase(std::unique(heart.begin(), heart.end()), heart.end());
-  const Eigen::MatrixXd W = lead_weights(lead_fields(*solver, nodes), Ki, heart);
+  const Eigen::MatrixXd W = forward::lead_weights(forward::lead_fields(*solver, nodes), Ki, heart);
   j["solves_and_W"] = cpu() - c0;
   j["heart_nodes"] = heart.size();
   j["W_norm"] = W.norm();
@@ -176,21 +176,21 @@ int main(int argc, char** argv) {
   tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
   const bool block = std::string(argv[1]) == "block";
   const int tol_arg = block ? 3 : 4;
-  SolverOptions so;
-  so.kind = SolverKind::amg; // the paper study's solver (auto picks it from 100,000 nodes)
+  forward::SolverOptions so;
+  so.kind = forward::SolverKind::amg; // the paper study's solver (auto picks it from 100,000 nodes)
   if (argc > tol_arg) so.rel_tol = std::atof(argv[tol_arg]);
   json out;
   out["units"] = {{"cpu", "s"}, {"memory", "GiB"}};
   double c0 = cpu();
   TetMesh m;
   Eigen::Index outer = 0;
-  std::vector<ElectrodeSite> sites;
+  std::vector<forward::ElectrodeSite> sites;
   if (block) {
     m = paper_like_block(std::atoi(argv[2]), outer);
     sites = block_electrodes(m);
   } else {
     m = read_mesh(argv[1]);
-    sites = read_electrode_sites(argv[2]);
+    sites = forward::read_electrode_sites(argv[2]);
     outer = std::atol(argv[3]);
   }
   out[block ? "generate" : "read"] = cpu() - c0;
@@ -199,7 +199,7 @@ int main(int argc, char** argv) {
   out["outer_tets"] = outer;
   out["rel_tol"] = so.rel_tol;
   const TagTable tags = default_tag_table();
-  const Conductivities c = conductivity_table("study-a");
+  const forward::Conductivities c = forward::conductivity_table("study-a");
   const json call = call_phases(m, tags, c, sites, so);
   out["call"] = call;
   // Warm repeats (memory already touched), for the outer cells' fraction of the assembly.
@@ -208,15 +208,15 @@ int main(int argc, char** argv) {
   // What a reuse would still do: assemble the other cells, add the stored outer part.
   {
     const TetMesh rest = cell_range(m, outer, m.T.rows());
-    const SparseMatrix Ko = assemble_stiffness(m.V, cell_range(m, 0, outer).T,
+    const forward::SparseMatrix Ko = forward::assemble_stiffness(m.V, cell_range(m, 0, outer).T,
                                                conductivity_tensors(cell_range(m, 0, outer), tags, c));
     double k_rest = 1e30, add = 1e30;
     for (int r = 0; r < 3; ++r) {
       double c1 = cpu();
-      const SparseMatrix Kr = assemble_stiffness(rest.V, rest.T, conductivity_tensors(rest, tags, c));
+      const forward::SparseMatrix Kr = forward::assemble_stiffness(rest.V, rest.T, conductivity_tensors(rest, tags, c));
       k_rest = std::min(k_rest, cpu() - c1);
       c1 = cpu();
-      const SparseMatrix K = Ko + Kr;
+      const forward::SparseMatrix K = Ko + Kr;
       add = std::min(add, cpu() - c1);
     }
     const double k_all = out["warm_all"]["K"].get<double>() + out["warm_all"]["tensors"].get<double>() / 2;

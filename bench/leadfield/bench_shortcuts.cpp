@@ -40,20 +40,20 @@ double peak_gib() {
 }
 
 /// The model node of each electrode, as `ecgtwin leadfield` places them.
-std::vector<int> electrode_nodes(const TetMesh& m, const std::vector<ElectrodeSite>& sites) {
+std::vector<int> electrode_nodes(const TetMesh& m, const std::vector<forward::ElectrodeSite>& sites) {
   std::vector<int> nodes;
-  for (const long n : place_electrode_nodes(m, sites, LeadFieldOptions{})) nodes.push_back(int(n));
+  for (const long n : forward::place_electrode_nodes(m, sites, forward::LeadFieldOptions{})) nodes.push_back(int(n));
   return nodes;
 }
 
-json lead_errors(const std::vector<ElectrodeSite>& sites, const Eigen::MatrixXd& ecg, const Eigen::MatrixXd& full) {
+json lead_errors(const std::vector<forward::ElectrodeSite>& sites, const Eigen::MatrixXd& ecg, const Eigen::MatrixXd& full) {
   json per = json::object();
   for (Eigen::Index e = 0; e < full.rows(); ++e)
     if (full.row(e).norm() > 0) per[sites[size_t(e)].name] = (ecg.row(e) - full.row(e)).norm() / full.row(e).norm();
   return per;
 }
 
-json run_json(const AmgRun& r, const std::vector<ElectrodeSite>& sites, const Eigen::MatrixXd& ecg,
+json run_json(const AmgRun& r, const std::vector<forward::ElectrodeSite>& sites, const Eigen::MatrixXd& ecg,
               const Eigen::MatrixXd& full) {
   return {{"cg_iterations", r.iterations}, {"setup_cpu_s", r.setup_cpu_s}, {"solve_cpu_s", r.solve_cpu_s},
           {"worst_lead_rmse", worst(lead_rmse(ecg, full))}, {"lead_rmse", lead_errors(sites, ecg, full)}};
@@ -63,7 +63,7 @@ json run_json(const AmgRun& r, const std::vector<ElectrodeSite>& sites, const Ei
 Eigen::MatrixXd full_ecg(const Stiffness& s, const std::vector<int>& el, const std::vector<int>& heart,
                          const Eigen::MatrixXd& vm, bool cholmod) {
   if (!cholmod) return ecg_of(amg_lead_fields(s.K, el[0], el, 1e-13).Z, s.Ki, heart, vm);
-  const GroundedCholesky chol(s.K, el[0]);
+  const forward::GroundedCholesky chol(s.K, el[0]);
   return ecg_of(chol.solve(electrode_rhs(s.K.rows(), el)), s.Ki, heart, vm);
 }
 
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const TetMesh m = read_mesh(argv[1]);
-  const auto sites = read_electrode_sites(argv[2]);
+  const auto sites = forward::read_electrode_sites(argv[2]);
   std::vector<double> tols;
   for (const auto& t : split(argc > 3 ? argv[3] : "1e-4,1e-6,1e-8,1e-10")) tols.push_back(std::atof(t.c_str()));
   const std::vector<std::string> removals = split(argc > 4 ? argv[4] : "lungs,fat");
@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
 
   json out = {{"model", argv[1]}, {"nodes", m.V.rows()}, {"tets", m.T.rows()}, {"electrodes", sites.size()},
               {"full_solve", cholmod ? "cholmod" : "amg at 1e-13"}};
-  const Stiffness ref = stiffness_of(m, tags, conductivity_table("study-a"));
+  const Stiffness ref = stiffness_of(m, tags, forward::conductivity_table("study-a"));
   const Eigen::MatrixXd ref_full = full_ecg(ref, el, heart, vm, cholmod);
   std::vector<AmgRun> reference;
   for (const double tol : tols) {
@@ -98,14 +98,14 @@ int main(int argc, char** argv) {
     out["tolerance"].push_back(j);
   }
   for (const std::string& tissue : removals) {
-    Conductivities c = conductivity_table("study-a");
+    forward::Conductivities c = forward::conductivity_table("study-a");
     std::vector<std::string> names;
     for (std::string rest = tissue; !rest.empty();) { // "a+b": one removal of both tissues
       const auto plus = rest.find('+');
       names.push_back(rest.substr(0, plus));
       rest = plus == std::string::npos ? "" : rest.substr(plus + 1);
     }
-    remove_tissues(c, names);
+    forward::remove_tissues(c, names);
     const Stiffness s = stiffness_of(m, tags, c);
     const Eigen::MatrixXd full = full_ecg(s, el, heart, vm, cholmod);
     for (size_t k = 0; k < tols.size(); ++k) {

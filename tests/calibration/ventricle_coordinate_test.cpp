@@ -73,7 +73,7 @@ TEST(VentricleCoordinate, LinearAcrossASeptumInRandomFrames) {
     const double h = 0.5 + 0.3 * trial;
     const int ia = 1 + trial % 2, ib = n - 1 - trial % 3;
     const Slab s = make_slab(n, h, ia * h, ib * h, rng);
-    const Eigen::VectorXd v = ventricle_coordinate(s.mesh, default_tag_table());
+    const Eigen::VectorXd v = forward::ventricle_coordinate(s.mesh, default_tag_table());
     ASSERT_EQ(v.size(), s.mesh.V.rows());
     for (Eigen::Index i = 0; i < v.size(); ++i) {
       const double x = s.local_x[i], a = ia * h, b = ib * h;
@@ -89,39 +89,39 @@ TEST(VentricleCoordinate, EmptyWithoutAPoolNanOffTheVentricles) {
   Slab s = make_slab(6, 1, 2, 4, rng);
   TagTable no_rv = default_tag_table();
   no_rv.tags.erase("rv_blood");
-  EXPECT_EQ(ventricle_coordinate(s.mesh, no_rv).size(), 0);
+  EXPECT_EQ(forward::ventricle_coordinate(s.mesh, no_rv).size(), 0);
   for (Eigen::Index c = 0; c < s.mesh.tag.size(); ++c)
     if (s.mesh.tag[c] == default_tag::rv_blood) s.mesh.tag[c] = default_tag::torso;
-  EXPECT_EQ(ventricle_coordinate(s.mesh, default_tag_table()).size(), 0);
+  EXPECT_EQ(forward::ventricle_coordinate(s.mesh, default_tag_table()).size(), 0);
   Slab t = make_slab(6, 1, 2, 3, rng);
   for (Eigen::Index c = 0; c < t.mesh.tag.size(); ++c) // the cells beyond local x = 4 become torso
     if (t.local_x[t.mesh.T(c, 0)] >= 4 && t.local_x[t.mesh.T(c, 1)] >= 4 && t.local_x[t.mesh.T(c, 2)] >= 4 &&
         t.local_x[t.mesh.T(c, 3)] >= 4)
       t.mesh.tag[c] = default_tag::torso;
-  const Eigen::VectorXd v = ventricle_coordinate(t.mesh, default_tag_table());
+  const Eigen::VectorXd v = forward::ventricle_coordinate(t.mesh, default_tag_table());
   for (Eigen::Index i = 0; i < v.size(); ++i) EXPECT_EQ(std::isnan(v[i]), t.local_x[i] > 4) << i;
 }
 
 // APD − lvrv_ms·v: the RV (v = 1) shorter by lvrv_ms, the septum's middle by half; a
 // non-zero lvrv_ms without the coordinate is refused; ap.json keeps it through a round trip.
 TEST(VentricleCoordinate, LvRvApdDifference) {
-  ApTemplate ap;
+  forward::ApTemplate ap;
   ap.transmural_ms = ap.apicobasal_ms = 0, ap.k = 0.5, ap.lvrv_ms = 24;
   Eigen::VectorXd T(3);
   T << 0, 10, 10;
-  ApdCoordinates c;
+  forward::ApdCoordinates c;
   c.ventricle.resize(3);
   c.ventricle << 0, 0.5, 1;
-  const Eigen::VectorXd apd = node_apds(ap, T, c);
+  const Eigen::VectorXd apd = forward::node_apds(ap, T, c);
   EXPECT_NEAR(apd[0], ap.apd0, 1e-12);
   EXPECT_NEAR(apd[1], ap.apd0 - 5 - 12, 1e-12);
   EXPECT_NEAR(apd[2], ap.apd0 - 5 - 24, 1e-12);
-  EXPECT_THROW(node_apds(ap, T, ApdCoordinates{}), AlgorithmError);
+  EXPECT_THROW(forward::node_apds(ap, T, forward::ApdCoordinates{}), AlgorithmError);
   ap.lvrv_ms = 0;
-  EXPECT_NO_THROW(node_apds(ap, T, ApdCoordinates{}));
+  EXPECT_NO_THROW(forward::node_apds(ap, T, forward::ApdCoordinates{}));
   ap.lvrv_ms = 17.25;
   const std::string path = ::testing::TempDir() + "ap_lvrv.json";
-  write_ap_template(path, ap);
-  EXPECT_EQ(read_ap_template(path).lvrv_ms, 17.25);
+  forward::write_ap_template(path, ap);
+  EXPECT_EQ(forward::read_ap_template(path).lvrv_ms, 17.25);
   std::remove(path.c_str());
 }

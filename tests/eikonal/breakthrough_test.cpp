@@ -28,20 +28,20 @@ TEST(Breakthrough, TwoFrontsOnASlab) {
   bo.size = Eigen::Vector3d(60, 60, 6);
   const TetMesh m = make_block(bo); // tag 1 = myocardium
   const Eigen::Vector3d a(16, 16, 0), b(44, 44, 0);
-  const auto s = breakthrough_sites(m, default_tag_table(), two_fronts(m, a, b));
+  const auto s = forward::breakthrough_sites(m, default_tag_table(), two_fronts(m, a, b));
   ASSERT_EQ(s.size(), 2u);
   EXPECT_NEAR((s[0].xyz - a).norm(), 0, 1e-12);
   EXPECT_DOUBLE_EQ(s[0].time_ms, 0);
   EXPECT_NEAR((s[1].xyz - b).norm(), 0, 1e-12);
   EXPECT_DOUBLE_EQ(s[1].time_ms, 8);
   // A smaller radius than the wall thickness also finds the top-face breakthroughs.
-  BreakthroughOptions o;
+  forward::BreakthroughOptions o;
   o.radius_mm = 4;
-  const auto s4 = breakthrough_sites(m, default_tag_table(), two_fronts(m, a, b), o);
+  const auto s4 = forward::breakthrough_sites(m, default_tag_table(), two_fronts(m, a, b), o);
   ASSERT_EQ(s4.size(), 4u);
   EXPECT_NEAR((s4[2].xyz - Eigen::Vector3d(16, 16, 6)).norm(), 0, 1e-12);
   EXPECT_DOUBLE_EQ(s4[2].time_ms, 12);
-  EXPECT_THROW(breakthrough_sites(m, default_tag_table(), Eigen::VectorXd::Zero(3)), UsageError);
+  EXPECT_THROW(forward::breakthrough_sites(m, default_tag_table(), Eigen::VectorXd::Zero(3)), UsageError);
 }
 
 TEST(Breakthrough, BloodFacingFacesAreNotEpicardium) {
@@ -60,7 +60,7 @@ TEST(Breakthrough, BloodFacingFacesAreNotEpicardium) {
   Eigen::VectorXd T = two_fronts(m, a, b);
   for (Eigen::Index i = 0; i < m.V.rows(); ++i)
     if (m.V(i, 2) < 2 - 1e-9) T[i] = NAN; // passive blood nodes
-  const auto s = breakthrough_sites(m, default_tag_table(), T);
+  const auto s = forward::breakthrough_sites(m, default_tag_table(), T);
   // The earliest epicardial nodes are now on the top face (4 mm above the sources) or at
   // the side walls; none lies on the blood interface z = 2 in the interior.
   ASSERT_FALSE(s.empty());

@@ -39,8 +39,8 @@ TetMesh fibred_block(int n, double size) {
   return m;
 }
 
-StimulusSite site(const std::string& name, double onset, std::vector<long> nodes) {
-  StimulusSite s;
+forward::StimulusSite site(const std::string& name, double onset, std::vector<long> nodes) {
+  forward::StimulusSite s;
   s.name = name;
   s.onset_ms = onset;
   s.nodes = std::move(nodes);
@@ -49,18 +49,18 @@ StimulusSite site(const std::string& name, double onset, std::vector<long> nodes
 
 TEST(Eikonal, ByteIdenticalAtAnyThreadCount) {
   const TetMesh m = fibred_block(14, 14);
-  const std::vector<StimulusSite> sites = {site("a", 0, {0, 1, 15}), site("b", 7.5, {3000})};
+  const std::vector<forward::StimulusSite> sites = {site("a", 0, {0, 1, 15}), site("b", 7.5, {3000})};
   for (bool factored : {true, false}) {
-    ActivationOptions o;
+    forward::ActivationOptions o;
     o.factored = factored;
     Eigen::VectorXd t1, t2;
     {
       tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 1);
-      t1 = compute_activation(m, default_tag_table(), default_cv_table(), sites, o).time;
+      t1 = forward::compute_activation(m, default_tag_table(), forward::default_cv_table(), sites, o).time;
     }
     {
       tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 2);
-      t2 = compute_activation(m, default_tag_table(), default_cv_table(), sites, o).time;
+      t2 = forward::compute_activation(m, default_tag_table(), forward::default_cv_table(), sites, o).time;
     }
     ASSERT_EQ(t1.size(), t2.size());
     EXPECT_EQ(std::memcmp(t1.data(), t2.data(), sizeof(double) * t1.size()), 0) << "factored " << factored;
@@ -80,11 +80,11 @@ TEST(Eikonal, FactoredSchemeOnVaryingFibresConvergesFasterToTheSameSolution) {
   for (int level = 0; level < 2; ++level) {
     const int n = 16 << level, r = 1 << level;
     const TetMesh m = fibred_block(n, size);
-    const std::vector<StimulusSite> sites = {site("a", 0, {2 * r + (n + 1) * (3 * r + (n + 1) * 4 * r)})};
+    const std::vector<forward::StimulusSite> sites = {site("a", 0, {2 * r + (n + 1) * (3 * r + (n + 1) * 4 * r)})};
     for (int f = 0; f < 2; ++f) {
-      ActivationOptions o;
+      forward::ActivationOptions o;
       o.factored = f == 1;
-      const Eigen::VectorXd full = compute_activation(m, default_tag_table(), default_cv_table(), sites, o).time;
+      const Eigen::VectorXd full = forward::compute_activation(m, default_tag_table(), forward::default_cv_table(), sites, o).time;
       t[level][f].resize(17 * 17 * 17);
       for (int k = 0; k <= 16; ++k)
         for (int j = 0; j <= 16; ++j)
@@ -116,11 +116,11 @@ TEST(Eikonal, FactoredSchemeOnVaryingFibresConvergesFasterToTheSameSolution) {
 TEST(Eikonal, SeveralSourcesAreTheMinimumOfSingleSources) {
   const TetMesh m = fibred_block(16, 16);
   const TagTable tags = default_tag_table();
-  const CvTable cv = default_cv_table();
+  const forward::CvTable cv = forward::default_cv_table();
   const long a = 2 + 17 * (3 + 17 * 4), b = 13 + 17 * (12 + 17 * 11);
-  const Eigen::VectorXd ta = compute_activation(m, tags, cv, {site("a", 0, {a})}).time;
-  const Eigen::VectorXd tb = compute_activation(m, tags, cv, {site("b", 4, {b})}).time;
-  const Eigen::VectorXd tab = compute_activation(m, tags, cv, {site("a", 0, {a}), site("b", 4, {b})}).time;
+  const Eigen::VectorXd ta = forward::compute_activation(m, tags, cv, {site("a", 0, {a})}).time;
+  const Eigen::VectorXd tb = forward::compute_activation(m, tags, cv, {site("b", 4, {b})}).time;
+  const Eigen::VectorXd tab = forward::compute_activation(m, tags, cv, {site("a", 0, {a}), site("b", 4, {b})}).time;
   // Each front keeps to its own vertices (EikonalOptions::sources), then is solved again
   // alone near the meeting lines (meeting_rings): T is the minimum of the single-source
   // solutions at every node, to a few times the acceptance tolerance (1e-9·T + 1e-9 ms).
@@ -145,19 +145,19 @@ TEST(Eikonal, PassiveTissueAndUnreachedRegions) {
     for (int k = 0; k < 4; ++k) x += m.V(m.T(t, k), 0) / 4;
     m.tag[t] = (x > 5 && x < 7) ? 2 : 1;
   }
-  CvTable iso;
+  forward::CvTable iso;
   iso.tissues["myocardium"] = {0.5, 0.5, 0.5};
-  const std::vector<StimulusSite> left = {site("left", 0, {0})};
+  const std::vector<forward::StimulusSite> left = {site("left", 0, {0})};
   try {
-    compute_activation(m, default_tag_table(), iso, left);
+    forward::compute_activation(m, default_tag_table(), iso, left);
     FAIL() << "an unreached region must be an error";
   } catch (const AlgorithmError& e) {
     EXPECT_NE(std::string(e.what()).find("no stimulus reaches"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("myocardium"), std::string::npos) << e.what();
   }
-  ActivationOptions o;
+  forward::ActivationOptions o;
   o.allow_unreached = true;
-  const Activation a = compute_activation(m, default_tag_table(), iso, left, o);
+  const forward::Activation a = forward::compute_activation(m, default_tag_table(), iso, left, o);
   long nan_left = 0, nan_right = 0, middle = 0;
   for (long i = 0; i < m.V.rows(); ++i) {
     const double x = m.V(i, 0);
@@ -176,35 +176,35 @@ TEST(Eikonal, PassiveTissueAndUnreachedRegions) {
 
 TEST(Eikonal, BadInputIsRefusedWithTheEntityNamed) {
   const TetMesh m = block(4, 4);
-  CvTable iso;
+  forward::CvTable iso;
   iso.tissues["myocardium"] = {0.5, 0.5, 0.5};
   try {
-    compute_activation(m, default_tag_table(), iso, {site("apex", 0, {125})});
+    forward::compute_activation(m, default_tag_table(), iso, {site("apex", 0, {125})});
     FAIL();
   } catch (const FormatError& e) {
     EXPECT_NE(std::string(e.what()).find("node 125 out of range"), std::string::npos) << e.what();
   }
   // Anisotropic velocities need fibres.
-  ActivationOptions o;
+  forward::ActivationOptions o;
   o.mesh_name = "heart.vtu";
   try {
-    compute_activation(m, default_tag_table(), default_cv_table(), {site("apex", 0, {0})}, o);
+    forward::compute_activation(m, default_tag_table(), forward::default_cv_table(), {site("apex", 0, {0})}, o);
     FAIL();
   } catch (const FormatError& e) {
     EXPECT_NE(std::string(e.what()).find("heart.vtu"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("no fibres"), std::string::npos) << e.what();
   }
   // A ball holding no node.
-  StimulusSite ball;
+  forward::StimulusSite ball;
   ball.name = "far";
   ball.ball = true;
   ball.centre = {100, 100, 100};
   ball.radius = 1;
-  EXPECT_THROW(compute_activation(m, default_tag_table(), iso, {ball}), AlgorithmError);
+  EXPECT_THROW(forward::compute_activation(m, default_tag_table(), iso, {ball}), AlgorithmError);
   // No active tissue at all.
-  CvTable none;
+  forward::CvTable none;
   none.tissues["lungs"] = {0.5, 0.5, 0.5};
-  EXPECT_THROW(compute_activation(m, default_tag_table(), none, {site("a", 0, {0})}), AlgorithmError);
+  EXPECT_THROW(forward::compute_activation(m, default_tag_table(), none, {site("a", 0, {0})}), AlgorithmError);
 }
 
 TEST(Eikonal, StimuliJsonRefusesUnknownKeysWithTheirPath) {
@@ -213,7 +213,7 @@ TEST(Eikonal, StimuliJsonRefusesUnknownKeysWithTheirPath) {
     const std::string path = dir + "/stim_keys.json";
     std::ofstream(path) << text;
     try {
-      read_stimuli(path);
+      forward::read_stimuli(path);
     } catch (const FormatError& e) {
       return e.what();
     }
@@ -232,16 +232,16 @@ TEST(Eikonal, StimuliJsonRefusesUnknownKeysWithTheirPath) {
 
 TEST(Eikonal, BallSiteAndLaterStimulusReachedEarlier) {
   const TetMesh m = block(8, 8);
-  CvTable iso;
+  forward::CvTable iso;
   iso.tissues["myocardium"] = {1.0, 1.0, 1.0};
-  StimulusSite ball;
+  forward::StimulusSite ball;
   ball.name = "corner";
   ball.ball = true;
   ball.centre = {0, 0, 0};
   ball.radius = 1.01;
   // A site at the far corner with a late onset fires when the first front arrives.
   const long far = 8 + 9 * (8 + 9 * 8);
-  const Activation a = compute_activation(m, default_tag_table(), iso, {ball, site("late", 1000, {far})});
+  const forward::Activation a = forward::compute_activation(m, default_tag_table(), iso, {ball, site("late", 1000, {far})});
   // Inside the ball the exact times from its centre (isotropic 1 mm/ms: the distance).
   EXPECT_EQ(a.time[0], 0.0);
   EXPECT_NEAR(a.time[1], 1.0, 1e-12);

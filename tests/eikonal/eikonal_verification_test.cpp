@@ -21,8 +21,8 @@
 namespace ecgtwin {
 namespace {
 
-PointSource oblique_source(double size) {
-  PointSource p;
+forward::PointSource oblique_source(double size) {
+  forward::PointSource p;
   p.x0 = Eigen::Vector3d::Constant(size / 2);
   p.fibre = Eigen::Vector3d(1, 2, 3).normalized();
   p.sheet = Eigen::Vector3d(-2, 1, 0.5);
@@ -36,19 +36,19 @@ TetMesh block(int n, double size) {
   return make_block(o);
 }
 
-Eigen::VectorXd solve_point(const TetMesh& m, const PointSource& p, double h, bool factored = false) {
-  const Eigen::VectorXd init = point_source_initial(m.V, p, 2.5 * h);
-  const EikonalOptions o = factored ? point_source_factored(p, init) : EikonalOptions{};
-  return solve_eikonal(m.V, m.T, uniform_metrics(m.T.rows(), p), init, o);
+Eigen::VectorXd solve_point(const TetMesh& m, const forward::PointSource& p, double h, bool factored = false) {
+  const Eigen::VectorXd init = forward::point_source_initial(m.V, p, 2.5 * h);
+  const forward::EikonalOptions o = factored ? forward::point_source_factored(p, init) : forward::EikonalOptions{};
+  return forward::solve_eikonal(m.V, m.T, forward::uniform_metrics(m.T.rows(), p), init, o);
 }
 
 TEST(EikonalVerification, PointSourceBandsBeatFimPythonAndOverestimate) {
   const int n = 24;
   const double size = 20, h = size / n;
   const TetMesh m = block(n, size);
-  const PointSource p = oblique_source(size);
+  const forward::PointSource p = oblique_source(size);
   const Eigen::VectorXd t = solve_point(m, p, h);
-  const auto b = band_errors(m.V, t, exact_point_source(m.V, p), p.x0, h);
+  const auto b = forward::band_errors(m.V, t, forward::exact_point_source(m.V, p), p.x0, h);
   // fim-python's max relative errors on the same problem (issue 7): 0.46, 0.36, 0.25.
   const double fim[3] = {0.46, 0.36, 0.25};
   for (int k = 0; k < 3; ++k) {
@@ -65,10 +65,10 @@ TEST(EikonalVerification, FactoredPointSourceIsWithinTwoPercentBeyond24Edges) {
   const int n = 40; // h = 0.5 mm; the corners are 34.6 edge lengths from x0
   const double size = 20, h = size / n;
   const TetMesh m = block(n, size);
-  const PointSource p = oblique_source(size);
-  const Eigen::VectorXd ex = exact_point_source(m.V, p);
-  const auto f = band_errors(m.V, solve_point(m, p, h, true), ex, p.x0, h);
-  const auto plain = band_errors(m.V, solve_point(m, p, h, false), ex, p.x0, h);
+  const forward::PointSource p = oblique_source(size);
+  const Eigen::VectorXd ex = forward::exact_point_source(m.V, p);
+  const auto f = forward::band_errors(m.V, solve_point(m, p, h, true), ex, p.x0, h);
+  const auto plain = forward::band_errors(m.V, solve_point(m, p, h, false), ex, p.x0, h);
   // Measured (factored): max 0.035 / 0.019 / 0.013 / 0.0059, mean 0.0027 / 0.0020 /
   // 0.0012 / 0.0009; plain: max 0.117 / 0.121 / 0.100 / 0.073.
   const double max_rel[4] = {0.05, 0.03, 0.02, 0.01};
@@ -88,13 +88,13 @@ TEST(EikonalVerification, FactoredErrorAtFixedDistanceIsFarBelowPlain) {
   // update exact for u = 0 wherever the ray from the source crosses a face of one source;
   // the rest is a few nodes the height bound prunes), plain 0.0312 -> 0.0239.
   const double size = 10;
-  const PointSource p = oblique_source(size);
+  const forward::PointSource p = oblique_source(size);
   double err[2][2]; // [level][factored]
   for (int level = 0; level < 2; ++level) {
     const int n = 16 << level;
     const double h = size / n;
     const TetMesh m = block(n, size);
-    const Eigen::VectorXd ex = exact_point_source(m.V, p);
+    const Eigen::VectorXd ex = forward::exact_point_source(m.V, p);
     for (int f = 0; f < 2; ++f) {
       const Eigen::VectorXd t = solve_point(m, p, h, f == 1);
       double sum = 0;
@@ -116,13 +116,13 @@ TEST(EikonalVerification, FactoredErrorAtFixedDistanceIsFarBelowPlain) {
 
 TEST(EikonalVerification, ErrorAtFixedDistanceDecreasesUnderRefinement) {
   const double size = 10;
-  const PointSource p = oblique_source(size);
+  const forward::PointSource p = oblique_source(size);
   double previous = 1, order_sum = 0;
   int levels = 0;
   for (int n : {16, 32}) {
     const double h = size / n;
     const TetMesh m = block(n, size);
-    const Eigen::VectorXd t = solve_point(m, p, h), ex = exact_point_source(m.V, p);
+    const Eigen::VectorXd t = solve_point(m, p, h), ex = forward::exact_point_source(m.V, p);
     double sum = 0;
     long count = 0;
     for (long i = 0; i < m.V.rows(); ++i) {
@@ -142,8 +142,8 @@ TEST(EikonalVerification, ErrorAtFixedDistanceDecreasesUnderRefinement) {
 TEST(EikonalVerification, PlaneWaveIsExact) {
   const int n = 10;
   const TetMesh m = block(n, 10);
-  PointSource p = oblique_source(10);
-  const TetMetrics metrics = uniform_metrics(m.T.rows(), p);
+  forward::PointSource p = oblique_source(10);
+  const forward::TetMetrics metrics = forward::uniform_metrics(m.T.rows(), p);
   // D from the metric; the plane wave normal n has speed sqrt(nᵀ D n).
   Eigen::Matrix3d M;
   M << metrics(0, 0), metrics(0, 1), metrics(0, 2), metrics(0, 1), metrics(0, 3), metrics(0, 4),
@@ -156,7 +156,7 @@ TEST(EikonalVerification, PlaneWaveIsExact) {
     const bool boundary = m.V.row(i).minCoeff() < 1e-9 || m.V.row(i).maxCoeff() > 10 - 1e-9;
     init[i] = boundary ? exact[i] : std::numeric_limits<double>::infinity();
   }
-  const Eigen::VectorXd t = solve_eikonal(m.V, m.T, metrics, init);
+  const Eigen::VectorXd t = forward::solve_eikonal(m.V, m.T, metrics, init);
   EXPECT_LT((t - exact).cwiseAbs().maxCoeff(), 1e-7);
 }
 
@@ -167,24 +167,24 @@ TEST(EikonalVerification, StimulatedFaceGivesThePlaneWaveWithTheFactoredScheme) 
   // side walls the discrete front is later, the stencil being cut there).
   const double size = 12;
   TetMesh m = block(12, size);
-  const PointSource p = oblique_source(size);
+  const forward::PointSource p = oblique_source(size);
   m.fibre = p.fibre.transpose().replicate(m.T.rows(), 1);
   m.sheet = p.sheet.transpose().replicate(m.T.rows(), 1);
-  CvTable cv;
+  forward::CvTable cv;
   cv.tissues["myocardium"] = {p.vf, p.vs, p.vn};
-  StimulusSite face;
+  forward::StimulusSite face;
   face.name = "face";
   for (long i = 0; i < m.V.rows(); ++i)
     if (m.V(i, 0) < 1e-9) face.nodes.push_back(i);
-  const Eigen::Matrix<double, 1, 6> mt = metric_from_velocities(p.fibre, p.sheet, p.vf, p.vs, p.vn);
+  const Eigen::Matrix<double, 1, 6> mt = forward::metric_from_velocities(p.fibre, p.sheet, p.vf, p.vs, p.vn);
   Eigen::Matrix3d M;
   M << mt(0), mt(1), mt(2), mt(1), mt(3), mt(4), mt(2), mt(4), mt(5);
   const Eigen::Matrix3d D = M.inverse();
   Eigen::VectorXd t[2];
   for (const bool factored : {true, false}) {
-    ActivationOptions o;
+    forward::ActivationOptions o;
     o.factored = factored;
-    t[factored] = compute_activation(m, default_tag_table(), cv, {face}, o).time;
+    t[factored] = forward::compute_activation(m, default_tag_table(), cv, {face}, o).time;
     double lowest = 0;
     long n = 0;
     for (long i = 0; i < m.V.rows(); ++i) {

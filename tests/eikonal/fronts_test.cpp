@@ -20,8 +20,8 @@ std::vector<int> every_stimulus(int ns) {
   return all;
 }
 
-Eigen::VectorXd activate(const FrontsCase& c, const std::vector<int>& which, bool factored) {
-  return activate_fronts_case(c, which, factored).time;
+Eigen::VectorXd activate(const forward::FrontsCase& c, const std::vector<int>& which, bool factored) {
+  return forward::activate_fronts_case(c, which, factored).time;
 }
 
 struct Level {
@@ -40,11 +40,11 @@ TEST(EikonalFronts, NoNodeEarlierThanExactForAnyNumberOfStimuli) {
   for (const Level& L : kLevels)
     for (int seed = L.first_seed; seed < L.first_seed + L.seeds; ++seed) {
       const int ns = 1 + seed % 8;
-      const FrontsCase c = fronts_case(std::uint64_t(seed), L.size, L.h, ns, 5);
-      const FrontsExact e = fronts_exact(c);
+      const forward::FrontsCase c = forward::fronts_case(std::uint64_t(seed), L.size, L.h, ns, 5);
+      const forward::FrontsExact e = forward::fronts_exact(c);
       const std::vector<int> all = every_stimulus(ns);
       for (const bool factored : {true, false}) {
-        const FrontsScore s = fronts_score(c, e, activate(c, all, factored));
+        const forward::FrontsScore s = forward::fronts_score(c, e, activate(c, all, factored));
         EXPECT_EQ(s.early, 0) << "h " << L.h << " seed " << seed << (factored ? " factored" : " plain")
                               << " worst " << s.worst_early_rel << " (" << s.worst_early_ms << " ms)";
       }
@@ -58,16 +58,16 @@ TEST(EikonalFronts, FactoredBandsOneStimulusAndSeveral) {
   for (const Level& L : kLevels)
     for (int seed = L.first_seed; seed < L.first_seed + L.seeds; ++seed) {
       const int ns = 1 + seed % 8;
-      const FrontsCase c = fronts_case(std::uint64_t(seed), L.size, L.h, ns, 5);
-      const FrontsExact e = fronts_exact(c);
+      const forward::FrontsCase c = forward::fronts_case(std::uint64_t(seed), L.size, L.h, ns, 5);
+      const forward::FrontsExact e = forward::fronts_exact(c);
       const std::vector<int> all = every_stimulus(ns);
-      const FrontsScore s = fronts_score(c, e, activate(c, all, true));
+      const forward::FrontsScore s = forward::fronts_score(c, e, activate(c, all, true));
       for (std::size_t b = 0; b + 1 < s.bands.size(); ++b) {
         if (s.bands[b].count == 0) continue;
         EXPECT_LT(s.bands[b].max_rel, 1e-3) << "h " << L.h << " seed " << seed << " band " << s.bands[b].lo;
       }
       // One stimulus alone: the same with a single node stimulus at every seed.
-      const FrontsScore one = fronts_score(c, {fronts_exact_single(c, 0), std::vector<int>(c.mesh.V.rows(), 0)},
+      const forward::FrontsScore one = forward::fronts_score(c, {forward::fronts_exact_single(c, 0), std::vector<int>(c.mesh.V.rows(), 0)},
                                            activate(c, {0}, true));
       for (std::size_t b = 0; b + 1 < one.bands.size(); ++b)
         EXPECT_LT(one.bands[b].max_rel, 1e-3) << "h " << L.h << " seed " << seed << " single, band " << one.bands[b].lo;
@@ -82,7 +82,7 @@ TEST(EikonalFronts, SeveralStimuliAreTheMinimumOfSingleRuns) {
   for (const Level& L : kLevels) {
     const int seed = L.first_seed + 1; // 2-4 stimuli
     const int ns = 1 + seed % 8;
-    const FrontsCase c = fronts_case(std::uint64_t(seed), L.size, L.h, ns, 5);
+    const forward::FrontsCase c = forward::fronts_case(std::uint64_t(seed), L.size, L.h, ns, 5);
     for (const bool factored : {true, false}) {
       const std::vector<int> all = every_stimulus(ns);
       const Eigen::VectorXd t = activate(c, all, factored);

@@ -18,10 +18,10 @@ const Eigen::Vector3d kSize(12, 8, 6), kSource(3, 4, 1);
 TEST(EikonalLayered, FermatReferenceIsTheRefractedPath) {
   // Snell's law at the optimum: sin θ_fast / v_fast = sin θ_slow / v_slow, and a node
   // straight above the source is reached vertically.
-  const LayeredCase c = layered_case(kSize, 1, 2, 2.0, 0.6, kSource);
-  EXPECT_NEAR(layered_exact_time(c, {3, 4, 5}), 1 / 2.0 + 3 / 0.6, 1e-12);
+  const forward::LayeredCase c = forward::layered_case(kSize, 1, 2, 2.0, 0.6, kSource);
+  EXPECT_NEAR(forward::layered_exact_time(c, {3, 4, 5}), 1 / 2.0 + 3 / 0.6, 1e-12);
   const Eigen::Vector3d x(11, 6, 5);
-  const double t = layered_exact_time(c, x);
+  const double t = forward::layered_exact_time(c, x);
   // No interface point on a 2-D grid of 0.01 mm gives less, and the best is within the
   // grid's reach.
   double best = 1e300;
@@ -51,10 +51,10 @@ TEST(EikonalLayered, ErrorAndOrderAgainstFermat) {
   const double hs[] = {1.0, 0.5, 0.25};
   for (int level = 0; level < 3; ++level) {
     const double h = hs[level];
-    const LayeredCase c = layered_case(kSize, h, 2, 2.0, 0.6, kSource);
-    const Eigen::VectorXd exact = layered_exact(c);
+    const forward::LayeredCase c = forward::layered_case(kSize, h, 2, 2.0, 0.6, kSource);
+    const Eigen::VectorXd exact = forward::layered_exact(c);
     for (const bool factored : {true, false}) {
-      const LayeredError e = layered_error(c, solve_layered_case(c, factored), exact);
+      const forward::LayeredError e = forward::layered_error(c, forward::solve_layered_case(c, factored), exact);
       if (factored && level == 2) fine_rel = e.max_rel;
       const char* name = factored ? "factored" : "plain";
       ASSERT_GT(e.slow_nodes, 0);

@@ -62,7 +62,7 @@ void expect_same_times(bool rotating) {
   std::shuffle(new_of.begin(), new_of.end(), rng);
   const TetMesh s = shuffled(m, new_of, !rotating, rng);
   const long a = 1 + 13 * (2 + 13 * 3), b = 11 + 13 * (10 + 13 * 9), c = 3 + 13 * (11 + 13 * 2);
-  std::vector<StimulusSite> sites(3), moved(3);
+  std::vector<forward::StimulusSite> sites(3), moved(3);
   const long at[3] = {a, b, c};
   const double onset[3] = {0, 4.5, 9};
   for (int k = 0; k < 3; ++k) {
@@ -72,10 +72,10 @@ void expect_same_times(bool rotating) {
     moved[std::size_t(k)].nodes = {new_of[std::size_t(at[k])]};
   }
   for (bool factored : {true, false}) {
-    ActivationOptions o;
+    forward::ActivationOptions o;
     o.factored = factored;
-    const Activation t0 = compute_activation(m, default_tag_table(), default_cv_table(), sites, o);
-    const Activation t1 = compute_activation(s, default_tag_table(), default_cv_table(), moved, o);
+    const forward::Activation t0 = forward::compute_activation(m, default_tag_table(), forward::default_cv_table(), sites, o);
+    const forward::Activation t1 = forward::compute_activation(s, default_tag_table(), forward::default_cv_table(), moved, o);
     long differ = 0, passive = 0;
     for (long i = 0; i < m.V.rows(); ++i) {
       const double x = t0.time[i], y = t1.time[new_of[std::size_t(i)]];

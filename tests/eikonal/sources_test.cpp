@@ -17,8 +17,8 @@ namespace ecgtwin {
 using namespace forward;
 namespace {
 
-ApTemplate flat_ap() { // without the gradients: these nodes have no ventricular coordinates
-  ApTemplate ap;
+forward::ApTemplate flat_ap() { // without the gradients: these nodes have no ventricular coordinates
+  forward::ApTemplate ap;
   ap.transmural_ms = ap.apicobasal_ms = 0;
   return ap;
 }
@@ -30,7 +30,7 @@ TEST(Sources, TemplateShape) {
   std::mt19937 rng(19);
   std::uniform_real_distribution<double> u(0, 1);
   for (int trial = 0; trial < 50; ++trial) {
-    ApTemplate ap;
+    forward::ApTemplate ap;
     ap.rest = -90 + 10 * u(rng);
     ap.peak = 10 + 20 * u(rng);
     ap.tau_up = 0.3 + 0.7 * u(rng);
@@ -55,7 +55,7 @@ TEST(Sources, TemplateShape) {
     EXPECT_NEAR(rate, at_apd, 0.03 * std::abs(at_apd));
   }
   // The defaults: upstroke above 150 mV/ms, phase 3 at 0.5-3 mV/ms (docs/source_model.md).
-  const ApTemplate ap;
+  const forward::ApTemplate ap;
   EXPECT_GT((ap.value(0.01, ap.apd0) - ap.rest) / 0.01, 150);
   EXPECT_LT(ap.max_repolarisation_rate(ap.apd0), -0.5);
   EXPECT_GT(ap.max_repolarisation_rate(ap.apd0), -3);
@@ -66,14 +66,14 @@ TEST(Sources, TemplateShape) {
 TEST(Sources, ApdRuleAndGradients) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0, 1);
-  ApTemplate ap;
+  forward::ApTemplate ap;
   ap.k = 0.7, ap.transmural_ms = 30, ap.apicobasal_ms = 15;
   const int n = 200;
   Eigen::VectorXd T(n);
-  ApdCoordinates c;
+  forward::ApdCoordinates c;
   c.transmural.resize(n), c.apicobasal.resize(n);
   for (int i = 0; i < n; ++i) T[i] = 5 + 90 * u(rng), c.transmural[i] = u(rng), c.apicobasal[i] = u(rng);
-  const Eigen::VectorXd apd = node_apds(ap, T, c);
+  const Eigen::VectorXd apd = forward::node_apds(ap, T, c);
   const double tmin = T.minCoeff();
   for (int i = 0; i < n; ++i)
     EXPECT_NEAR(apd[i], ap.apd0 - ap.k * (T[i] - tmin) - 30 * c.transmural[i] - 15 * (1 - c.apicobasal[i]), 1e-9);
@@ -83,13 +83,13 @@ TEST(Sources, ApdRuleAndGradients) {
   ap.k = 1.5;
   EXPECT_GT(0 + ap.apd(0, 0), 40 + ap.apd(40, 0));
   // A gradient without its coordinate is refused; with the gradient 0 the coordinate is not needed.
-  EXPECT_THROW(node_apds(ap, T, ApdCoordinates{}), AlgorithmError);
+  EXPECT_THROW(forward::node_apds(ap, T, forward::ApdCoordinates{}), AlgorithmError);
   ap.transmural_ms = ap.apicobasal_ms = 0;
-  EXPECT_NO_THROW(node_apds(ap, T, ApdCoordinates{}));
+  EXPECT_NO_THROW(forward::node_apds(ap, T, forward::ApdCoordinates{}));
 }
 
 TEST(Sources, SourcesFollowTheTemplate) {
-  ApTemplate ap;
+  forward::ApTemplate ap;
   ap.transmural_ms = ap.apicobasal_ms = 0;
   Eigen::VectorXd act(3);
   act << 0, 40, std::numeric_limits<double>::quiet_NaN();
@@ -105,7 +105,7 @@ TEST(Sources, SourcesFollowTheTemplate) {
 }
 
 TEST(Sources, NonPositiveApdAndBadFilesAreRefused) {
-  ApTemplate ap;
+  forward::ApTemplate ap;
   ap.apd0 = 50;
   ap.k = 2;
   ap.transmural_ms = ap.apicobasal_ms = 0;
@@ -116,7 +116,7 @@ TEST(Sources, NonPositiveApdAndBadFilesAreRefused) {
   auto refused = [](const std::string& text, const std::string& key) {
     write_atomically("bad_ap.json", [&](std::ostream& os) { os << text; });
     try {
-      read_ap_template("bad_ap.json");
+      forward::read_ap_template("bad_ap.json");
     } catch (const FormatError& e) {
       const std::string what = e.what();
       return what.find("bad_ap.json") != std::string::npos && what.find(key) != std::string::npos;
@@ -131,15 +131,15 @@ TEST(Sources, NonPositiveApdAndBadFilesAreRefused) {
   EXPECT_TRUE(refused(R"({"peak": -90})", "peak"));
   EXPECT_TRUE(refused(R"({"k": "1"})", "k"));
   write_atomically("ok_ap.json", [](std::ostream& os) { os << R"({"apd0": 250, "k": 1.2})"; });
-  const ApTemplate r = read_ap_template("ok_ap.json");
+  const forward::ApTemplate r = forward::read_ap_template("ok_ap.json");
   EXPECT_EQ(r.apd0, 250);
   EXPECT_EQ(r.k, 1.2);
-  EXPECT_EQ(r.rest, ApTemplate{}.rest);
+  EXPECT_EQ(r.rest, forward::ApTemplate{}.rest);
   // Written and read back: every parameter with its unit.
-  ApTemplate w;
+  forward::ApTemplate w;
   w.tau_rep = 17.5, w.plateau_slope = 0.03, w.transmural_ms = -4, w.apicobasal_ms = 11;
-  write_ap_template("rt_ap.json", w);
-  const ApTemplate b = read_ap_template("rt_ap.json");
+  forward::write_ap_template("rt_ap.json", w);
+  const forward::ApTemplate b = forward::read_ap_template("rt_ap.json");
   EXPECT_EQ(b.tau_rep, 17.5);
   EXPECT_EQ(b.plateau_slope, 0.03);
   EXPECT_EQ(b.transmural_ms, -4);

@@ -23,22 +23,22 @@ namespace {
 constexpr double R = 50.0, sigma = 0.2;
 const Eigen::Vector3d r0(8.0, -5.0, 6.0), p(0.3, -0.5, 0.8);
 
-SolverOptions amg() {
-  SolverOptions o;
-  o.kind = SolverKind::amg;
+forward::SolverOptions amg() {
+  forward::SolverOptions o;
+  o.kind = forward::SolverKind::amg;
   o.rel_tol = 1e-10; // verification-grade: the comparisons below are to 1e-8 on W and Z
   return o;
 }
 
 // Relative L2 error of the surface potential against the analytic series (mean-free).
-double sphere_error(int n, SolverKind kind) {
+double sphere_error(int n, forward::SolverKind kind) {
   const TetMesh m = make_ball(n, R);
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, isotropic(m, sigma));
+  const forward::SparseMatrix K = forward::assemble_stiffness(m.V, m.T, isotropic(m, sigma));
   const auto surf = sphere_surface_nodes(m, R);
-  SolverOptions o;
+  forward::SolverOptions o;
   o.kind = kind;
-  const auto solver = make_grounded_solver(K, surf[0], o);
-  EXPECT_EQ(solver->name(), solver_kind_name(kind));
+  const auto solver = forward::make_grounded_solver(K, surf[0], o);
+  EXPECT_EQ(solver->name(), forward::solver_kind_name(kind));
   Eigen::Vector3d where;
   const Eigen::VectorXd phi = solver->solve(ball_dipole_rhs(m, r0, 8.0, p, where));
   return sphere_surface_error(m, surf, phi, where, p, R, sigma);
@@ -47,9 +47,9 @@ double sphere_error(int n, SolverKind kind) {
 } // namespace
 
 TEST(AmgSolver, SphereDipoleConvergesBelowTwoPercentLikeCholmod) {
-  if (!amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
-  const double e1 = sphere_error(16, SolverKind::amg), e2 = sphere_error(32, SolverKind::amg);
-  const double c1 = sphere_error(16, SolverKind::cholmod);
+  if (!forward::amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
+  const double e1 = sphere_error(16, forward::SolverKind::amg), e2 = sphere_error(32, forward::SolverKind::amg);
+  const double c1 = sphere_error(16, forward::SolverKind::cholmod);
   const double order = std::log(e1 / e2) / std::log(2.0);
   std::cout << "sphere dipole (amg): rel. L2 error " << e1 << " (n=16), " << e2 << " (n=32), order " << order
             << "; cholmod at n=16: " << c1 << "\n";
@@ -60,32 +60,32 @@ TEST(AmgSolver, SphereDipoleConvergesBelowTwoPercentLikeCholmod) {
 }
 
 TEST(AmgSolver, ReciprocityAndAgreementWithCholmod) {
-  if (!amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
+  if (!forward::amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
   const TetMesh m = make_ball(12, R);
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, isotropic(m, sigma));
+  const forward::SparseMatrix K = forward::assemble_stiffness(m.V, m.T, isotropic(m, sigma));
   const auto surf = sphere_surface_nodes(m, R);
-  const GroundedAmg solver(K, surf[0], amg());
-  const GroundedCholesky direct_solver(K, surf[0]);
+  const forward::GroundedAmg solver(K, surf[0], amg());
+  const forward::GroundedCholesky direct_solver(K, surf[0]);
   const std::vector<int> electrodes = {surf[5], surf[surf.size() / 3], surf[surf.size() / 2], surf.back()};
-  const Eigen::MatrixXd Z = lead_fields(solver, electrodes);
+  const Eigen::MatrixXd Z = forward::lead_fields(solver, electrodes);
   EXPECT_GT(solver.last_iterations(), 0);
-  const Eigen::MatrixXd Zc = lead_fields(direct_solver, electrodes);
+  const Eigen::MatrixXd Zc = forward::lead_fields(direct_solver, electrodes);
   EXPECT_LT((Z - Zc).cwiseAbs().maxCoeff(), 1e-8 * Zc.cwiseAbs().maxCoeff());
   EXPECT_EQ(Z.row(surf[0]).cwiseAbs().maxCoeff(), 0.0); // grounded
-  const Eigen::Index t = find_tet(m.V, m.T, r0);
-  const Eigen::VectorXd b = dipole_rhs(m.V, m.T, t, p);
+  const Eigen::Index t = forward::find_tet(m.V, m.T, r0);
+  const Eigen::VectorXd b = forward::dipole_rhs(m.V, m.T, t, p);
   const Eigen::VectorXd phi = solver.solve(b);
   for (size_t e = 0; e < electrodes.size(); ++e) {
     const double direct = phi[electrodes[e]];
     EXPECT_NEAR(Z.col(Eigen::Index(e)).dot(b), direct, 1e-8 * std::abs(direct)) << "electrode " << e;
   }
   // Bitwise repeatable: the same set-up again gives the same bits.
-  const GroundedAmg again(K, surf[0], amg());
-  EXPECT_TRUE((lead_fields(again, electrodes).array() == Z.array()).all());
+  const forward::GroundedAmg again(K, surf[0], amg());
+  EXPECT_TRUE((forward::lead_fields(again, electrodes).array() == Z.array()).all());
 }
 
 TEST(AmgSolver, LeadWeightsByteIdenticalAtOneAndTwoThreads) {
-  if (!amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
+  if (!forward::amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
   // Anisotropic heart ball in a torso ball; W through compute_lead_weights with amg,
   // against the bidomain forward solve and against CHOLMOD.
   TetMesh m = make_ball(10, R);
@@ -95,46 +95,46 @@ TEST(AmgSolver, LeadWeightsByteIdenticalAtOneAndTwoThreads) {
     m.tag[t] = c.norm() < 20 ? 1 : 12;
     m.fibre.row(t) = Eigen::RowVector3d(-c.y(), c.x(), 0.3 * c.z()).normalized();
   }
-  std::vector<ElectrodeSite> sites;
+  std::vector<forward::ElectrodeSite> sites;
   const Eigen::Vector3d dirs[] = {{-1, 0, 0.3}, {1, 0, 0.3}, {0, 0.2, -1}, {0.3, 1, 0}};
   for (int e = 0; e < 4; ++e) sites.push_back({"E" + std::to_string(e), dirs[e].normalized() * R, -1});
   const TagTable tags = default_tag_table();
-  const Conductivities c = conductivity_table("study-a");
-  LeadFieldOptions o;
+  const forward::Conductivities c = forward::conductivity_table("study-a");
+  forward::LeadFieldOptions o;
   o.solver = amg();
-  LeadWeights w1, w2;
+  forward::LeadWeights w1, w2;
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    w1 = compute_lead_weights(m, tags, c, sites, o);
+    w1 = forward::compute_lead_weights(m, tags, c, sites, o);
   }
   {
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
-    w2 = compute_lead_weights(m, tags, c, sites, o);
+    w2 = forward::compute_lead_weights(m, tags, c, sites, o);
   }
   EXPECT_EQ(w1.solver, "amg");
   ASSERT_EQ(w1.W.rows(), 4);
   EXPECT_TRUE((w1.W.array() == w2.W.array()).all());
-  o.solver.kind = SolverKind::cholmod;
-  const LeadWeights wc = compute_lead_weights(m, tags, c, sites, o);
+  o.solver.kind = forward::SolverKind::cholmod;
+  const forward::LeadWeights wc = forward::compute_lead_weights(m, tags, c, sites, o);
   EXPECT_EQ(wc.solver, "cholmod");
   EXPECT_LT((w1.W - wc.W).cwiseAbs().maxCoeff(), 1e-8 * wc.W.cwiseAbs().maxCoeff());
   EXPECT_GT(wc.W.cwiseAbs().maxCoeff(), 1e-6);
 }
 
 TEST(AmgSolver, AutomaticChoosesBySize) {
-  if (!amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
+  if (!forward::amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
   const TetMesh m = make_ball(4, R);
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, isotropic(m, sigma));
-  SolverOptions o;
-  EXPECT_EQ(make_grounded_solver(K, 0, o)->name(), "cholmod");
+  const forward::SparseMatrix K = forward::assemble_stiffness(m.V, m.T, isotropic(m, sigma));
+  forward::SolverOptions o;
+  EXPECT_EQ(forward::make_grounded_solver(K, 0, o)->name(), "cholmod");
   o.amg_from_nodes = K.rows();
-  EXPECT_EQ(make_grounded_solver(K, 0, o)->name(), "amg");
-  EXPECT_EQ(parse_solver_kind("auto"), SolverKind::automatic);
-  EXPECT_THROW(parse_solver_kind("lu"), UsageError);
+  EXPECT_EQ(forward::make_grounded_solver(K, 0, o)->name(), "amg");
+  EXPECT_EQ(forward::parse_solver_kind("auto"), forward::SolverKind::automatic);
+  EXPECT_THROW(forward::parse_solver_kind("lu"), UsageError);
 }
 
 TEST(AmgSolver, RefusesDisconnectedModelAndBadGround) {
-  if (!amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
+  if (!forward::amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
   // Two blocks sharing no node: the second floats once the first is grounded.
   TetMesh a = make_block({});
   BlockOptions bo;
@@ -145,14 +145,14 @@ TEST(AmgSolver, RefusesDisconnectedModelAndBadGround) {
   m.V << a.V, b.V;
   m.T.resize(a.T.rows() + b.T.rows(), 4);
   m.T << a.T, (b.T.array() + int(a.V.rows())).matrix();
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, isotropic(m, sigma));
-  EXPECT_THROW(GroundedAmg(K, 0, amg()), AlgorithmError);
-  EXPECT_THROW(GroundedAmg(K, int(K.rows()), amg()), UsageError);
+  const forward::SparseMatrix K = forward::assemble_stiffness(m.V, m.T, isotropic(m, sigma));
+  EXPECT_THROW(forward::GroundedAmg(K, 0, amg()), AlgorithmError);
+  EXPECT_THROW(forward::GroundedAmg(K, int(K.rows()), amg()), UsageError);
   // Too few iterations for the tolerance: a clear AlgorithmError, not a wrong answer.
-  SolverOptions few = amg();
+  forward::SolverOptions few = amg();
   few.max_iterations = 1;
-  const SparseMatrix Ka = assemble_stiffness(a.V, a.T, isotropic(a, sigma));
-  const GroundedAmg s(Ka, 0, few);
+  const forward::SparseMatrix Ka = forward::assemble_stiffness(a.V, a.T, isotropic(a, sigma));
+  const forward::GroundedAmg s(Ka, 0, few);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(Ka.rows());
   rhs[Ka.rows() - 1] = 1;
   EXPECT_THROW(s.solve(rhs), AlgorithmError);
@@ -161,17 +161,17 @@ TEST(AmgSolver, RefusesDisconnectedModelAndBadGround) {
 // A build without AMG (ECGTWIN_WITH_AMG=OFF) refuses it with one line saying so; automatic
 // then always chooses CHOLMOD.
 TEST(AmgSolver, BuiltWithoutItRefusesWithOneLine) {
-  if (amg_solver_built()) GTEST_SKIP() << "built with the AMG solver";
+  if (forward::amg_solver_built()) GTEST_SKIP() << "built with the AMG solver";
   const TetMesh m = make_ball(6, R);
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, isotropic(m, sigma));
+  const forward::SparseMatrix K = forward::assemble_stiffness(m.V, m.T, isotropic(m, sigma));
   try {
-    GroundedAmg(K, 0, amg());
+    forward::GroundedAmg(K, 0, amg());
     FAIL() << "no error";
   } catch (const UsageError& e) {
     EXPECT_NE(std::string(e.what()).find("built without it (ECGTWIN_WITH_AMG=OFF)"), std::string::npos) << e.what();
     EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
   }
-  SolverOptions automatic;
+  forward::SolverOptions automatic;
   automatic.amg_from_nodes = 1;
-  EXPECT_EQ(make_grounded_solver(K, 0, automatic)->name(), "cholmod");
+  EXPECT_EQ(forward::make_grounded_solver(K, 0, automatic)->name(), "cholmod");
 }

@@ -17,17 +17,17 @@ namespace {
 
 // The AP template without the transmural and apico-basal gradients (the ball has no
 // ventricular coordinates).
-ApTemplate flat_ap() {
-  ApTemplate ap;
+forward::ApTemplate flat_ap() {
+  forward::ApTemplate ap;
   ap.transmural_ms = ap.apicobasal_ms = 0;
   return ap;
 }
 
 TetMesh heart_in_ball() { return test::heart_in_ball(22, Eigen::RowVector3d(1, 1, 0.5), 25); }
 
-std::vector<ElectrodeSite> nine_sites() {
+std::vector<forward::ElectrodeSite> nine_sites() {
   const char* names[] = {"R", "L", "F", "V1", "V2", "V3", "V4", "V5", "V6"};
-  std::vector<ElectrodeSite> s;
+  std::vector<forward::ElectrodeSite> s;
   for (int e = 0; e < 9; ++e) {
     const double a = e < 3 ? 2.1 * e : 0.4 * (e - 3) - 1.0;
     const Eigen::Vector3d d(std::cos(a), std::sin(a), e < 3 ? -0.4 : 0.1);
@@ -38,7 +38,7 @@ std::vector<ElectrodeSite> nine_sites() {
 
 struct Fixture {
   TetMesh m = heart_in_ball();
-  LeadWeights lw = compute_lead_weights(m, default_tag_table(), conductivity_table("study-a"), nine_sites(), {});
+  forward::LeadWeights lw = forward::compute_lead_weights(m, default_tag_table(), forward::conductivity_table("study-a"), nine_sites(), {});
   Eigen::VectorXd act;
   Fixture() {
     act = Eigen::VectorXd::Constant(m.V.rows(), NAN);
@@ -64,7 +64,7 @@ TEST(Bspm, GroundReferenceEqualsLeadWeights) {
   ASSERT_EQ(b.maps.rows(), 3);
   ASSERT_EQ(b.maps.cols(), b.skin.V.rows());
   EXPECT_NEAR(b.skin.V.rowwise().norm().minCoeff(), 50.0, 1e-9); // the skin is the ball's sphere
-  const ApTemplate ap = flat_ap();
+  const forward::ApTemplate ap = flat_ap();
   const double tmin = f.act.array().isNaN().select(1e30, f.act.array()).minCoeff();
   for (Eigen::Index i = 0; i < 3; ++i) {
     Eigen::VectorXd vm(f.lw.heart_nodes.size());
@@ -90,9 +90,9 @@ TEST(Bspm, ExtremaAndWctMatchTheTwelveLeads) {
   o.series_dt_ms = 5;
   o.ecg_duration_ms = 400;
   const BodySurfacePotentials b = body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, flat_ap(), o);
-  EcgOptions eo;
+  forward::EcgOptions eo;
   eo.duration_ms = 400;
-  const Ecg ecg = simulate_ecg(f.lw, f.act, flat_ap(), eo);
+  const Ecg ecg = forward::simulate_ecg(f.lw, f.act, flat_ap(), eo);
   ASSERT_EQ(b.instants.size(), 3u);
   EXPECT_EQ(b.instants[0].name, "phi_II_max");
   const double tmax = f.act.array().isNaN().select(-1e30, f.act.array()).maxCoeff();
@@ -146,14 +146,14 @@ TEST(Bspm, Refusals) {
 // Maps without a factorisation of the whole model: AMG-preconditioned CG gives the
 // CHOLMOD maps to its tolerance, with the same instants and skin.
 TEST(Bspm, AmgMapsEqualCholmodMaps) {
-  if (!amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
+  if (!forward::amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
   Fixture f;
   BspmOptions o;
   o.times_ms = {12, 35, 70, 250};
   o.extrema = {parse_lead_extremum("II:max")};
-  o.solver.kind = SolverKind::cholmod;
+  o.solver.kind = forward::SolverKind::cholmod;
   const BodySurfacePotentials direct = body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, flat_ap(), o);
-  o.solver.kind = SolverKind::amg;
+  o.solver.kind = forward::SolverKind::amg;
   o.solver.rel_tol = 1e-10;
   const BodySurfacePotentials amg = body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, flat_ap(), o);
   EXPECT_EQ(direct.solver, "cholmod");
@@ -165,7 +165,7 @@ TEST(Bspm, AmgMapsEqualCholmodMaps) {
   EXPECT_LT((amg.maps - direct.maps).cwiseAbs().maxCoeff(), 1e-7 * scale);
   EXPECT_FALSE(amg.maps == direct.maps); // two solvers really ran
   // A memory limit below the factor's size refuses the direct solver up front.
-  o.solver.kind = SolverKind::cholmod;
+  o.solver.kind = forward::SolverKind::cholmod;
   o.solver.memory_limit_bytes = 1e3;
   EXPECT_THROW(body_surface_potentials(f.m, default_tag_table(), f.lw, f.act, flat_ap(), o), AlgorithmError);
 }

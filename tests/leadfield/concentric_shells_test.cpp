@@ -22,7 +22,7 @@ const Eigen::Vector3d r0(6.0, -4.0, 5.0), p(0.3, -0.5, 0.8);
 
 double shells_error(int n) {
   TetMesh m = make_ball(n, radii.back());
-  Tensors S = Tensors::Zero(m.T.rows(), 9);
+  forward::Tensors S = forward::Tensors::Zero(m.T.rows(), 9);
   for (Eigen::Index t = 0; t < m.T.rows(); ++t) {
     double rmax = 0;
     for (int a = 0; a < 4; ++a) rmax = std::max(rmax, m.V.row(m.T(t, a)).norm());
@@ -30,11 +30,11 @@ double shells_error(int n) {
     while (l + 1 < radii.size() && rmax > radii[l] + 1e-9) ++l;
     S(t, 0) = S(t, 4) = S(t, 8) = sigmas[l];
   }
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, S);
+  const forward::SparseMatrix K = forward::assemble_stiffness(m.V, m.T, S);
   std::vector<int> surf;
   for (Eigen::Index i = 0; i < m.V.rows(); ++i)
     if (std::abs(m.V.row(i).norm() - radii.back()) < 1e-9) surf.push_back(int(i));
-  const GroundedCholesky solver(K, surf[0]);
+  const forward::GroundedCholesky solver(K, surf[0]);
   Eigen::Vector3d where;
   const Eigen::VectorXd phi = solver.solve(ball_dipole_rhs(m, r0, 8.0, p, where));
   return surface_error(m, surf, phi, [&](const Eigen::Vector3d& x) {

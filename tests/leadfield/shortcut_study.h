@@ -25,12 +25,12 @@ namespace ecgtwin::test {
 /// The two stiffness matrices of a conductivity field: bulk K (σ_i + σ_e in the heart) and
 /// intracellular K_i.
 struct Stiffness {
-  SparseMatrix K, Ki;
+  forward::SparseMatrix K, Ki;
 };
 
-inline Stiffness stiffness_of(const TetMesh& m, const TagTable& tags, const Conductivities& c) {
-  return {assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, c, HeartPart::bulk)),
-          assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, c, HeartPart::intra))};
+inline Stiffness stiffness_of(const TetMesh& m, const TagTable& tags, const forward::Conductivities& c) {
+  return {forward::assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, c, forward::HeartPart::bulk)),
+          forward::assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, c, forward::HeartPart::intra))};
 }
 
 /// Nodes of the heart-muscle tets (myocardium, endocardium), sorted.
@@ -73,9 +73,9 @@ inline Eigen::MatrixXd electrode_rhs(Eigen::Index n, const std::vector<int>& ele
 }
 
 /// φ(t) per electrode (#electrodes by samples) from lead fields Z.
-inline Eigen::MatrixXd ecg_of(const Eigen::MatrixXd& Z, const SparseMatrix& Ki, const std::vector<int>& heart,
+inline Eigen::MatrixXd ecg_of(const Eigen::MatrixXd& Z, const forward::SparseMatrix& Ki, const std::vector<int>& heart,
                               const Eigen::MatrixXd& vm) {
-  return lead_weights(Z, Ki, heart) * vm;
+  return forward::lead_weights(Z, Ki, heart) * vm;
 }
 
 /// Relative L2 error over time of each lead of `ecg` against `full`; the grounded
@@ -100,14 +100,14 @@ struct AmgRun {
 
 /// AMG set-up and solve of the electrodes' lead fields at `rel_tol`, from `guess` when it
 /// is non-empty (a warm start), from 0 otherwise.
-inline AmgRun amg_lead_fields(const SparseMatrix& K, int ground, const std::vector<int>& electrodes, double rel_tol,
+inline AmgRun amg_lead_fields(const forward::SparseMatrix& K, int ground, const std::vector<int>& electrodes, double rel_tol,
                               const Eigen::MatrixXd& guess = {}) {
-  SolverOptions o;
-  o.kind = SolverKind::amg;
+  forward::SolverOptions o;
+  o.kind = forward::SolverKind::amg;
   o.rel_tol = rel_tol;
   AmgRun run;
   const double t0 = cpu_seconds();
-  const GroundedAmg amg(K, ground, o);
+  const forward::GroundedAmg amg(K, ground, o);
   const double t1 = cpu_seconds();
   const Eigen::MatrixXd rhs = electrode_rhs(K.rows(), electrodes);
   run.Z = guess.size() ? amg.solve_from(rhs, guess) : amg.solve(rhs);

@@ -63,7 +63,7 @@ Torso random_torso(std::mt19937& rng) {
 
 Eigen::MatrixXd cholmod_ecg(const Torso& t, const Stiffness& s, const std::vector<int>& heart,
                             const Eigen::MatrixXd& vm) {
-  const GroundedCholesky chol(s.K, t.electrodes[0]);
+  const forward::GroundedCholesky chol(s.K, t.electrodes[0]);
   return ecg_of(chol.solve(electrode_rhs(s.K.rows(), t.electrodes)), s.Ki, heart, vm);
 }
 
@@ -72,12 +72,12 @@ double bound(double tol) { return 300 * tol + 1e-11; }
 } // namespace
 
 TEST(LeadfieldShortcuts, LooseTolerancesKeepEveryLeadWithin300TimesTheTolerance) {
-  if (!amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
+  if (!forward::amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
   std::mt19937 rng(2501);
   const TagTable tags = default_tag_table();
   for (int c = 0; c < 3; ++c) {
     const Torso t = random_torso(rng);
-    const Stiffness s = stiffness_of(t.mesh, tags, conductivity_table("study-a"));
+    const Stiffness s = stiffness_of(t.mesh, tags, forward::conductivity_table("study-a"));
     const std::vector<int> heart = heart_nodes(t.mesh, tags);
     const Eigen::MatrixXd vm = synthetic_vm(t.mesh.V, heart, t.origin);
     const Eigen::MatrixXd full = cholmod_ecg(t, s, heart, vm);
@@ -97,19 +97,19 @@ TEST(LeadfieldShortcuts, LooseTolerancesKeepEveryLeadWithin300TimesTheTolerance)
 }
 
 TEST(LeadfieldShortcuts, WarmStartsFromTheReferenceModelKeepTheToleranceBound) {
-  if (!amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
+  if (!forward::amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
   std::mt19937 rng(2502);
   const TagTable tags = default_tag_table();
   for (int c = 0; c < 3; ++c) {
     const Torso t = random_torso(rng);
     const std::vector<int> heart = heart_nodes(t.mesh, tags);
     const Eigen::MatrixXd vm = synthetic_vm(t.mesh.V, heart, t.origin);
-    const Stiffness ref = stiffness_of(t.mesh, tags, conductivity_table("study-a"));
+    const Stiffness ref = stiffness_of(t.mesh, tags, forward::conductivity_table("study-a"));
     for (const double tol : {1e-8, 1e-6}) {
       const AmgRun reference = amg_lead_fields(ref.K, t.electrodes[0], t.electrodes, tol);
       for (const std::string tissue : {"lungs", "fat"}) {
-        Conductivities removed = conductivity_table("study-a");
-        remove_tissues(removed, {tissue});
+        forward::Conductivities removed = forward::conductivity_table("study-a");
+        forward::remove_tissues(removed, {tissue});
         const Stiffness s = stiffness_of(t.mesh, tags, removed);
         const Eigen::MatrixXd full = cholmod_ecg(t, s, heart, vm);
         const AmgRun cold = amg_lead_fields(s.K, t.electrodes[0], t.electrodes, tol);

@@ -15,14 +15,14 @@ using namespace ecgtwin;
 
 namespace {
 
-SparseMatrix ball_stiffness(const TetMesh& m) {
-  return assemble_stiffness(m.V, m.T, conductivity_tensors(m, default_tag_table(), conductivity_table("study-a"),
-                                                           HeartPart::bulk));
+forward::SparseMatrix ball_stiffness(const TetMesh& m) {
+  return forward::assemble_stiffness(m.V, m.T, conductivity_tensors(m, default_tag_table(), forward::conductivity_table("study-a"),
+                                                           forward::HeartPart::bulk));
 }
 
-std::string refusal(const SparseMatrix& K, int ground, const SolverOptions& o) {
+std::string refusal(const forward::SparseMatrix& K, int ground, const forward::SolverOptions& o) {
   try {
-    make_grounded_solver(K, ground, o);
+    forward::make_grounded_solver(K, ground, o);
   } catch (const AlgorithmError& e) {
     return e.what();
   }
@@ -33,15 +33,15 @@ std::string refusal(const SparseMatrix& K, int ground, const SolverOptions& o) {
 
 TEST(SolverRoom, CholmodRefusesAFactorOverTheLimitWithItsEstimate) {
   const TetMesh m = test::heart_in_ball(20, Eigen::RowVector3d(1, 0, 0));
-  const SparseMatrix K = ball_stiffness(m);
+  const forward::SparseMatrix K = ball_stiffness(m);
   std::mt19937 rng(7);
   const int ground = int(std::uniform_int_distribution<Eigen::Index>(0, K.rows() - 1)(rng));
-  const GroundedCholesky fits(K, ground, 1e12);
+  const forward::GroundedCholesky fits(K, ground, 1e12);
   const double need = fits.factor_bytes();
   // The factor holds at least the grounded matrix's lower triangle (8 bytes a value).
   EXPECT_GT(need, 8.0 * double(K.nonZeros() + K.rows()) / 2);
-  SolverOptions o;
-  o.kind = SolverKind::cholmod;
+  forward::SolverOptions o;
+  o.kind = forward::SolverKind::cholmod;
   o.memory_limit_bytes = need * 0.9;
   const std::string msg = refusal(K, ground, o);
   EXPECT_NE(msg.find("CHOLMOD"), std::string::npos) << msg;
@@ -63,11 +63,11 @@ TEST(SolverRoom, CholmodRefusesAFactorOverTheLimitWithItsEstimate) {
 }
 
 TEST(SolverRoom, AmgRefusesASetUpOverTheLimit) {
-  if (!amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
+  if (!forward::amg_solver_built()) GTEST_SKIP() << "built without the AMG solver (ECGTWIN_WITH_AMG=OFF)";
   const TetMesh m = test::heart_in_ball(15, Eigen::RowVector3d(0, 1, 0));
-  const SparseMatrix K = ball_stiffness(m);
-  SolverOptions o;
-  o.kind = SolverKind::amg;
+  const forward::SparseMatrix K = ball_stiffness(m);
+  forward::SolverOptions o;
+  o.kind = forward::SolverKind::amg;
   o.memory_limit_bytes = double(K.nonZeros()); // 1 byte a non-zero
   const std::string msg = refusal(K, 0, o);
   EXPECT_NE(msg.find("AMG"), std::string::npos) << msg;
@@ -77,10 +77,10 @@ TEST(SolverRoom, AmgRefusesASetUpOverTheLimit) {
 }
 
 TEST(SolverRoom, AvailableMemoryIsReadOnLinux) {
-  const double avail = available_memory_bytes();
+  const double avail = forward::available_memory_bytes();
   EXPECT_GT(avail, 1e6);      // more than a megabyte is free on any machine running tests
   EXPECT_LT(avail, 1e15);     // and less than a petabyte
   // A limit of 0 means that figure: a model needing more than it is refused.
-  EXPECT_THROW(check_memory_estimate("X", 2 * avail, 0, ""), AlgorithmError);
-  EXPECT_NO_THROW(check_memory_estimate("X", avail / 2, 0, ""));
+  EXPECT_THROW(forward::check_memory_estimate("X", 2 * avail, 0, ""), AlgorithmError);
+  EXPECT_NO_THROW(forward::check_memory_estimate("X", avail / 2, 0, ""));
 }

@@ -20,9 +20,9 @@ const Eigen::Vector3d r0(8.0, -5.0, 6.0), p(0.3, -0.5, 0.8);
 // Relative L2 error of the FEM surface potential (direct solve), both sides mean-free.
 double sphere_error(int n) {
   const TetMesh m = make_ball(n, R);
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, isotropic(m, sigma));
+  const forward::SparseMatrix K = forward::assemble_stiffness(m.V, m.T, isotropic(m, sigma));
   const auto surf = sphere_surface_nodes(m, R);
-  const GroundedCholesky solver(K, surf[0]);
+  const forward::GroundedCholesky solver(K, surf[0]);
   Eigen::Vector3d where;
   const Eigen::VectorXd phi = solver.solve(ball_dipole_rhs(m, r0, 8.0, p, where));
   return sphere_surface_error(m, surf, phi, where, p, R, sigma);
@@ -50,14 +50,14 @@ TEST(SphereDipole, SurfacePotentialConvergesBelowTwoPercent) {
 
 TEST(SphereDipole, ReciprocityLeadFieldsMatchDirectSolve) {
   const TetMesh m = make_ball(12, R);
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, isotropic(m, sigma));
+  const forward::SparseMatrix K = forward::assemble_stiffness(m.V, m.T, isotropic(m, sigma));
   const auto surf = sphere_surface_nodes(m, R);
-  const GroundedCholesky solver(K, surf[0]);
+  const forward::GroundedCholesky solver(K, surf[0]);
   const std::vector<int> electrodes = {surf[5], surf[surf.size() / 3], surf[surf.size() / 2], surf.back()};
-  const Eigen::MatrixXd Z = lead_fields(solver, electrodes);
-  const Eigen::Index t = find_tet(m.V, m.T, r0);
-  const Eigen::VectorXd phi = solver.solve(dipole_rhs(m.V, m.T, t, p));
-  const Eigen::VectorXd b = dipole_rhs(m.V, m.T, t, p);
+  const Eigen::MatrixXd Z = forward::lead_fields(solver, electrodes);
+  const Eigen::Index t = forward::find_tet(m.V, m.T, r0);
+  const Eigen::VectorXd phi = solver.solve(forward::dipole_rhs(m.V, m.T, t, p));
+  const Eigen::VectorXd b = forward::dipole_rhs(m.V, m.T, t, p);
   for (size_t e = 0; e < electrodes.size(); ++e) {
     const double direct = phi[electrodes[e]];
     const double recip = Z.col(Eigen::Index(e)).dot(b); // = p · ∇Z_e(r0)
@@ -76,11 +76,11 @@ TEST(SphereDipole, LeadWeightsReproduceBidomainForwardSolve) {
     m.tag[t] = c.norm() < 20 ? 1 : 2;
     m.fibre.row(t) = Eigen::RowVector3d(-c.y(), c.x(), 0.3 * c.z()).normalized();
   }
-  Conductivities c = conductivity_table("study-a");
-  const SparseMatrix K = assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, c, HeartPart::bulk));
-  const SparseMatrix Ki = assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, c, HeartPart::intra));
+  forward::Conductivities c = forward::conductivity_table("study-a");
+  const forward::SparseMatrix K = forward::assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, c, forward::HeartPart::bulk));
+  const forward::SparseMatrix Ki = forward::assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, c, forward::HeartPart::intra));
   const auto surf = sphere_surface_nodes(m, R);
-  const GroundedCholesky solver(K, surf[0]);
+  const forward::GroundedCholesky solver(K, surf[0]);
   std::set<int> heart_set;
   for (Eigen::Index t = 0; t < m.T.rows(); ++t)
     if (m.tag[t] == 1) for (int a = 0; a < 4; ++a) heart_set.insert(m.T(t, a));
@@ -91,7 +91,7 @@ TEST(SphereDipole, LeadWeightsReproduceBidomainForwardSolve) {
     Vm_heart[h] = Vm[heart[h]] = -85 + 100 / (1 + std::exp(-(x.x() + 0.5 * x.y()) / 3));
   }
   const std::vector<int> electrodes = {surf[3], surf[surf.size() / 4], surf[surf.size() / 2]};
-  const Eigen::MatrixXd W = lead_weights(lead_fields(solver, electrodes), Ki, heart);
+  const Eigen::MatrixXd W = forward::lead_weights(forward::lead_fields(solver, electrodes), Ki, heart);
   const Eigen::VectorXd via_weights = W * Vm_heart;
   const Eigen::VectorXd direct = solver.solve(-(Ki * Vm));
   for (size_t e = 0; e < electrodes.size(); ++e)

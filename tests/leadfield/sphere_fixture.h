@@ -19,8 +19,8 @@ inline std::vector<int> sphere_surface_nodes(const ecgtwin::TetMesh& m, double R
 }
 
 /// #T by 9 row-major tensors s·I (S/m).
-inline ecgtwin::Tensors isotropic(const ecgtwin::TetMesh& m, double s) {
-  ecgtwin::Tensors S = ecgtwin::Tensors::Zero(m.T.rows(), 9);
+inline ecgtwin::forward::Tensors isotropic(const ecgtwin::TetMesh& m, double s) {
+  ecgtwin::forward::Tensors S = ecgtwin::forward::Tensors::Zero(m.T.rows(), 9);
   S.col(0).setConstant(s); S.col(4).setConstant(s); S.col(8).setConstant(s);
   return S;
 }

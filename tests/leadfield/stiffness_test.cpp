@@ -17,7 +17,7 @@ using namespace ecgtwin;
 
 namespace {
 
-SparseMatrix triplet_assembly(const Points& V, const Tets& T, const Tensors& S) {
+forward::SparseMatrix triplet_assembly(const Points& V, const Tets& T, const forward::Tensors& S) {
   std::vector<Eigen::Triplet<double>> trip;
   for (Eigen::Index t = 0; t < T.rows(); ++t) {
     Eigen::Matrix<double, 4, 3> G;
@@ -31,12 +31,12 @@ SparseMatrix triplet_assembly(const Points& V, const Tets& T, const Tensors& S) 
     for (int a = 0; a < 4; ++a)
       for (int b = 0; b < 4; ++b) trip.emplace_back(T(t, a), T(t, b), Ke(a, b));
   }
-  SparseMatrix K(V.rows(), V.rows());
+  forward::SparseMatrix K(V.rows(), V.rows());
   K.setFromTriplets(trip.begin(), trip.end());
   return K;
 }
 
-bool bitwise_equal(const SparseMatrix& a, const SparseMatrix& b) {
+bool bitwise_equal(const forward::SparseMatrix& a, const forward::SparseMatrix& b) {
   return a.rows() == b.rows() && a.cols() == b.cols() && a.nonZeros() == b.nonZeros() && a.isCompressed() &&
          b.isCompressed() &&
          std::memcmp(a.outerIndexPtr(), b.outerIndexPtr(), sizeof(int) * size_t(a.cols() + 1)) == 0 &&
@@ -46,7 +46,7 @@ bool bitwise_equal(const SparseMatrix& a, const SparseMatrix& b) {
 
 struct Case {
   TetMesh m;
-  Tensors S;
+  forward::Tensors S;
 };
 
 /// A block of random size and spacing, points jittered by up to 15 % of a spacing, tets
@@ -83,15 +83,15 @@ TEST(Stiffness, BitForBitTheTripletAssembly) {
   std::mt19937 rng(25);
   for (int k = 0; k < 8; ++k) {
     const Case c = random_case(rng, 0.2);
-    const SparseMatrix ref = triplet_assembly(c.m.V, c.m.T, c.S);
+    const forward::SparseMatrix ref = triplet_assembly(c.m.V, c.m.T, c.S);
     for (const int threads : {1, 2}) {
       tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
-      const SparseMatrix K = assemble_stiffness(c.m.V, c.m.T, c.S);
+      const forward::SparseMatrix K = forward::assemble_stiffness(c.m.V, c.m.T, c.S);
       EXPECT_TRUE(bitwise_equal(K, ref)) << "case " << k << ", " << threads << " threads, " << c.m.T.rows() << " tets";
     }
     // The check can fail: the same tets summed in another order differ in some entry.
     Tets reversed = c.m.T.colwise().reverse();
-    Tensors Sr = c.S.colwise().reverse();
+    forward::Tensors Sr = c.S.colwise().reverse();
     EXPECT_FALSE(bitwise_equal(triplet_assembly(c.m.V, reversed, Sr), ref)) << "case " << k;
     EXPECT_LT((triplet_assembly(c.m.V, reversed, Sr) - ref).norm(), 1e-12 * ref.norm());
   }
@@ -102,8 +102,8 @@ TEST(Stiffness, NonzeroTetsOnlyGiveTheSameProducts) {
   std::uniform_real_distribution<double> u(-1, 1);
   for (int k = 0; k < 8; ++k) {
     const Case c = random_case(rng, 0.6);
-    const SparseMatrix full = assemble_stiffness(c.m.V, c.m.T, c.S);
-    const SparseMatrix part = assemble_stiffness_nonzero(c.m.V, c.m.T, c.S);
+    const forward::SparseMatrix full = forward::assemble_stiffness(c.m.V, c.m.T, c.S);
+    const forward::SparseMatrix part = forward::assemble_stiffness_nonzero(c.m.V, c.m.T, c.S);
     EXPECT_LT(part.nonZeros(), full.nonZeros()) << "case " << k;
     Eigen::MatrixXd Z(c.m.V.rows(), 3);
     for (Eigen::Index i = 0; i < Z.size(); ++i) Z.data()[i] = u(rng);
@@ -118,9 +118,9 @@ TEST(Stiffness, InvertedTetIsNamed) {
   BlockOptions bo;
   TetMesh m = make_block(bo);
   std::swap(m.T(5, 0), m.T(5, 1));
-  const Tensors S = Tensors::Constant(m.T.rows(), 9, 0.0);
+  const forward::Tensors S = forward::Tensors::Constant(m.T.rows(), 9, 0.0);
   try {
-    assemble_stiffness(m.V, m.T, S);
+    forward::assemble_stiffness(m.V, m.T, S);
     FAIL() << "no error";
   } catch (const AlgorithmError& e) {
     EXPECT_NE(std::string(e.what()).find("tet 5 "), std::string::npos) << e.what();

@@ -115,7 +115,7 @@ TEST(Optimize, MinDihedralMatchesTheGeometryLibrary) {
     if (i % 4 == 3)
       for (int k = 0; k < 4; ++k) p[k] = regular[k] + std::ldexp(1.0, -40 - i % 13) * p[k];  // near-ties
     const auto a = tet_dihedral_angles(p[0], p[1], p[2], p[3]);
-    const double q = tet_min_dihedral(p[0], p[1], p[2], p[3]);
+    const double q = remesh::tet_min_dihedral(p[0], p[1], p[2], p[3]);
     if (tet_signed_volume(p[0], p[1], p[2], p[3]) > 0) {
       // the same function as the quality summaries: equal bit for bit, not only close
       EXPECT_EQ(q, *std::min_element(a.begin(), a.end()));
@@ -139,10 +139,10 @@ TEST(Optimize, ThreeTetsAroundALongEdgeBecomeTwo) {
     T.row(i) << a, b, i, (i + 1) % 3;
     if (tet_signed_volume(V.row(T(i, 0)), V.row(T(i, 1)), V.row(T(i, 2)), V.row(T(i, 3))) < 0) std::swap(T(i, 2), T(i, 3));
   }
-  OptimizeOptions o;
+  remesh::OptimizeOptions o;
   o.target_deg = 60, o.insert = false;
-  OptimizeReport r;
-  const RegionMesh m = optimize_tets(V, T, 5, o, r);
+  remesh::OptimizeReport r;
+  const remesh::RegionMesh m = remesh::optimize_tets(V, T, 5, o, r);
   EXPECT_EQ(tet_sets(m.T), (std::set<std::array<int, 4>>{{0, 1, 2, 3}, {0, 1, 2, 4}}));
   EXPECT_EQ(r.flips32, 1);
   EXPECT_EQ(r.flips23 + r.edge_removals + r.smooths + r.insertions, 0);
@@ -156,13 +156,13 @@ TEST(Optimize, RaisesTheWorstAngleWithTheBoundaryFrozen) {
   const BadBlock bb;
   const double before = min_angle(bb.V, bb.T);
   const Tris boundary = boundary_faces(bb.T);
-  OptimizeOptions o;
+  remesh::OptimizeOptions o;
   o.target_deg = 30;
-  OptimizeReport r;
-  RegionMesh m;
+  remesh::OptimizeReport r;
+  remesh::RegionMesh m;
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    m = optimize_tets(bb.V, bb.T, bb.n_frozen, o, r);
+    m = remesh::optimize_tets(bb.V, bb.T, bb.n_frozen, o, r);
   }
   const double after = min_angle(m.V, m.T);
   std::printf("bad block: %ld tets, min dihedral %.2f -> %.2f deg (%ld tets), flips 2-3 %ld, 3-2 %ld, edge removals %ld, "
@@ -177,17 +177,17 @@ TEST(Optimize, RaisesTheWorstAngleWithTheBoundaryFrozen) {
   EXPECT_GT(tet_quality(m.V, m.T).volume.minCoeff(), 0);
   // The boundary triangles are those of the input, each used exactly once; every other
   // face twice (check_region); the frozen points bit-identical.
-  EXPECT_EQ(check_region(m, boundary, bb.V.topRows(bb.n_frozen)), "");
+  EXPECT_EQ(remesh::check_region(m, boundary, bb.V.topRows(bb.n_frozen)), "");
   EXPECT_EQ(boundary_faces(m.T), boundary);
   const Points Vf = m.V.topRows(bb.n_frozen), Bf = bb.V.topRows(bb.n_frozen);
   EXPECT_EQ(std::memcmp(Vf.data(), Bf.data(), sizeof(double) * size_t(Vf.size())), 0);
   EXPECT_NEAR(volume(m.V, m.T), 60.0 * 60 * 60, 1e-9 * 60 * 60 * 60);
   // Byte-identical when run again, at 2 threads.
-  OptimizeReport r2;
-  RegionMesh m2;
+  remesh::OptimizeReport r2;
+  remesh::RegionMesh m2;
   {
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
-    m2 = optimize_tets(bb.V, bb.T, bb.n_frozen, o, r2);
+    m2 = remesh::optimize_tets(bb.V, bb.T, bb.n_frozen, o, r2);
   }
   ASSERT_EQ(m2.V.rows(), m.V.rows());
   ASSERT_EQ(m2.T.rows(), m.T.rows());
@@ -198,12 +198,12 @@ TEST(Optimize, RaisesTheWorstAngleWithTheBoundaryFrozen) {
 
 TEST(Optimize, BoundedRunIsCanonicalAndChecked) {
   const BadBlock bb;
-  RegionMesh in;
+  remesh::RegionMesh in;
   in.V = bb.V, in.T = bb.T;
-  OptimizeOptions o;
+  remesh::OptimizeOptions o;
   o.target_deg = 30;
-  OptimizeReport r;
-  const RegionMesh m = optimize_halo(in, bb.n_frozen, boundary_faces(bb.T), o, 60, r);
+  remesh::OptimizeReport r;
+  const remesh::RegionMesh m = remesh::optimize_halo(in, bb.n_frozen, boundary_faces(bb.T), o, 60, r);
   EXPECT_GT(r.after_min_deg, r.before_min_deg);
   EXPECT_NEAR(min_angle(m.V, m.T), r.after_min_deg, 1e-9);
   // canonical: tets sorted
@@ -217,11 +217,11 @@ TEST(Optimize, BoundedRunIsCanonicalAndChecked) {
 TEST(Optimize, CheckRegionRefusesAPointInNoTet) {
   const BadBlock bb;
   const Tris boundary = boundary_faces(bb.T);
-  RegionMesh m;
+  remesh::RegionMesh m;
   m.V = bb.V, m.T = bb.T;
-  EXPECT_EQ(check_region(m, boundary, bb.V.topRows(bb.n_frozen)), "");
+  EXPECT_EQ(remesh::check_region(m, boundary, bb.V.topRows(bb.n_frozen)), "");
   m.V.conservativeResize(m.V.rows() + 1, 3);
   m.V.row(m.V.rows() - 1) = m.V.row(bb.n_frozen);
-  EXPECT_EQ(check_region(m, boundary, bb.V.topRows(bb.n_frozen)),
+  EXPECT_EQ(remesh::check_region(m, boundary, bb.V.topRows(bb.n_frozen)),
             "point " + std::to_string(m.V.rows() - 1) + " is in no tet");
 }

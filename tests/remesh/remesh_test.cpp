@@ -27,12 +27,12 @@
 using namespace ecgtwin;
 
 TEST(Bounded, ReturnsTheChildsBytes) {
-  EXPECT_EQ(run_bounded("t", 10, [] { return std::string("a\0b", 3); }), std::string("a\0b", 3));
+  EXPECT_EQ(remesh::run_bounded("t", 10, [] { return std::string("a\0b", 3); }), std::string("a\0b", 3));
 }
 
 TEST(Bounded, TimeoutBecomesAlgorithmError) {
   try {
-    run_bounded("slow", 0.3, [] { std::this_thread::sleep_for(std::chrono::seconds(20)); return std::string(); });
+    remesh::run_bounded("slow", 0.3, [] { std::this_thread::sleep_for(std::chrono::seconds(20)); return std::string(); });
     FAIL() << "no exception";
   } catch (const AlgorithmError& e) {
     EXPECT_NE(std::string(e.what()).find("slow: timed out"), std::string::npos) << e.what();
@@ -40,9 +40,9 @@ TEST(Bounded, TimeoutBecomesAlgorithmError) {
 }
 
 TEST(Bounded, CrashAndExceptionBecomeAlgorithmError) {
-  EXPECT_THROW(run_bounded("crash", 10, [] { std::raise(SIGSEGV); return std::string(); }), AlgorithmError);
+  EXPECT_THROW(remesh::run_bounded("crash", 10, [] { std::raise(SIGSEGV); return std::string(); }), AlgorithmError);
   try {
-    run_bounded("w", 10, []() -> std::string { throw std::runtime_error("boom"); });
+    remesh::run_bounded("w", 10, []() -> std::string { throw std::runtime_error("boom"); });
     FAIL();
   } catch (const AlgorithmError& e) {
     EXPECT_STREQ(e.what(), "w: boom");
@@ -52,14 +52,14 @@ TEST(Bounded, CrashAndExceptionBecomeAlgorithmError) {
 TEST(Carve, ManifoldDefectsFindsABowTieAndAnOpenEdge) {
   // Two tetrahedra's surfaces meeting at one point (a bow tie): point 0 is not one fan.
   std::vector<std::array<int, 3>> f{{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {1, 3, 2}, {0, 4, 5}, {0, 5, 6}, {0, 6, 4}, {4, 6, 5}};
-  ManifoldDefects d = manifold_defects(f, 7);
+  remesh::ManifoldDefects d = remesh::manifold_defects(f, 7);
   EXPECT_TRUE(d.edges.empty());
   ASSERT_EQ(d.points.size(), 1u);
   EXPECT_EQ(d.points[0], 0);
   f.resize(4);
-  EXPECT_TRUE(manifold_defects(f, 7).empty());
+  EXPECT_TRUE(remesh::manifold_defects(f, 7).empty());
   f.pop_back(); // open: edges (1,3), (2,3), (1,2) have one face
-  EXPECT_EQ(manifold_defects(f, 7).edges.size(), 3u);
+  EXPECT_EQ(remesh::manifold_defects(f, 7).edges.size(), 3u);
 }
 
 TEST(Carve, CleaningRemovesThinWedgesAndKeepsKeptCells) {
@@ -80,9 +80,9 @@ TEST(Carve, CleaningRemovesThinWedgesAndKeepsKeptCells) {
     region[size_t(t)] = g.norm() < 40;
     if (g.x() > 30) m.tag(t) = 11, addable[size_t(t)] = 0, region[size_t(t)] = 0;
   }
-  CarveOptions o;
+  remesh::CarveOptions o;
   o.min_wedge = 60;
-  const CarveStats st = clean_region(m, region, fixed, addable, o);
+  const remesh::CarveStats st = remesh::clean_region(m, region, fixed, addable, o);
   EXPECT_GE(st.min_wedge, 60);
   for (long t = 0; t < nt; ++t) {
     if (fixed[size_t(t)]) { EXPECT_TRUE(region[size_t(t)]); }
@@ -94,41 +94,41 @@ TEST(Carve, CleaningRemovesThinWedgesAndKeepsKeptCells) {
   const Boundary b = interface_between(marks, {1}, {0});
   std::vector<std::array<int, 3>> f;
   for (long i = 0; i < b.F.rows(); ++i) f.push_back({b.F(i, 0), b.F(i, 1), b.F(i, 2)});
-  EXPECT_TRUE(manifold_defects(f, m.V.rows()).empty());
+  EXPECT_TRUE(remesh::manifold_defects(f, m.V.rows()).empty());
   EXPECT_EQ(long(f.size()), st.boundary_faces);
   // A heart that cannot be kept off the boundary is refused.
   std::vector<char> all(size_t(nt), 1), none(size_t(nt), 0);
-  EXPECT_THROW(clean_region(m, all, all, none, o), AlgorithmError);
+  EXPECT_THROW(remesh::clean_region(m, all, all, none, o), AlgorithmError);
 }
 
 TEST(Fill, CanonicalKeepsOrientation) {
-  RegionMesh m;
+  remesh::RegionMesh m;
   m.V.resize(5, 3);
   m.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1;
   m.T.resize(1, 4);
   m.T << 3, 1, 2, 0; // negative? orient first
   if (tet_signed_volume(m.V.row(3), m.V.row(1), m.V.row(2), m.V.row(0)) < 0) std::swap(m.T(0, 2), m.T(0, 3));
-  const RegionMesh before = m;
-  canonicalize(m, 4);
+  const remesh::RegionMesh before = m;
+  remesh::canonicalize(m, 4);
   EXPECT_EQ(m.T(0, 0), 0);
   EXPECT_GT(tet_signed_volume(m.V.row(m.T(0, 0)), m.V.row(m.T(0, 1)), m.V.row(m.T(0, 2)), m.V.row(m.T(0, 3))), 0);
   // A missing boundary face is reported.
   Tris none(0, 3);
-  EXPECT_NE(check_region(m, none, m.V.topRows(4)), "");
+  EXPECT_NE(remesh::check_region(m, none, m.V.topRows(4)), "");
 }
 
 namespace {
 struct Chain {
   TagTable table = default_tag_table();
   TetMesh model = test::make_heart_in_box();
-  HaloParts parts;
-  HaloDir dir;
+  remesh::HaloParts parts;
+  remesh::HaloDir dir;
   Chain() {
-    HaloOptions o;
+    remesh::HaloOptions o;
     o.max_translation = 8, o.max_rotation = 10, o.max_scale = 1.05, o.margin = 2, o.clearance = 4;
-    parts = carve_halo(model, table, o);
-    write_halo("chain_halo", parts, "synthetic", table);
-    dir = read_halo_dir("chain_halo/halo.json");
+    parts = remesh::carve_halo(model, table, o);
+    remesh::write_halo("chain_halo", parts, "synthetic", table);
+    dir = remesh::read_halo_dir("chain_halo/halo.json");
   }
 };
 const Chain& chain() {
@@ -151,7 +151,7 @@ bool same_bits(const Points& a, const Points& b) {
 
 TEST(Halo, SplitsTheModelIntoUnchangedCells) {
   const Chain& c = chain();
-  const HaloParts& p = c.parts;
+  const remesh::HaloParts& p = c.parts;
   EXPECT_EQ(p.heart.T.rows(), (c.model.tag.array() <= 2).count());
   // Outer cells are the model's cells, bit for bit; outer + heart + halo = the model.
   EXPECT_EQ(p.outer.T.rows() + p.heart.T.rows() + p.halo_cells, c.model.T.rows());
@@ -201,7 +201,7 @@ TEST(Halo, BinaryCopiesReadAsTheVtuFiles) {
   EXPECT_FALSE(c.dir.outer.cell_data.empty());
   EXPECT_FALSE(c.dir.heart.point_data.empty());
   std::int64_t bytes = 0;
-  const TetMesh outer = read_mesh_cache("chain_halo/outer.bin", bytes);
+  const TetMesh outer = remesh::read_mesh_cache("chain_halo/outer.bin", bytes);
   EXPECT_TRUE(same_mesh(outer, c.dir.outer));
   EXPECT_EQ(bytes, std::int64_t(std::filesystem::file_size("chain_halo/outer.vtu")));
   // A copy whose VTU file changed size is not used; a truncated copy is refused.
@@ -211,17 +211,17 @@ TEST(Halo, BinaryCopiesReadAsTheVtuFiles) {
   TetMesh changed = c.dir.outer;
   changed.cell_data["extra"] = DataArray::Constant(changed.T.rows(), 1, 7.0);
   write_mesh("cache_halo/outer.vtu", changed);
-  EXPECT_TRUE(same_mesh(read_halo_dir("cache_halo/halo.json").outer, read_mesh("cache_halo/outer.vtu")));
+  EXPECT_TRUE(same_mesh(remesh::read_halo_dir("cache_halo/halo.json").outer, read_mesh("cache_halo/outer.vtu")));
   const std::string bin = read_file("cache_halo/heart.bin");
   write_atomically("cache_halo/heart.bin", [&](std::ostream& os) { os << bin.substr(0, bin.size() / 2); });
-  EXPECT_THROW(read_halo_dir("cache_halo/halo.json"), FormatError);
+  EXPECT_THROW(remesh::read_halo_dir("cache_halo/halo.json"), FormatError);
 }
 
 TEST(Remesh, ConformsExactlyByIds) {
   const Chain& c = chain();
   const TetMesh heart = moved_heart(c.dir.heart, {3, -2, 4}, 6);
-  RemeshReport r;
-  const TetMesh m = remesh_variant(c.dir, heart, c.table, {}, r);
+  remesh::RemeshReport r;
+  const TetMesh m = remesh::remesh_variant(c.dir, heart, c.table, {}, r);
   const long no = c.dir.outer.V.rows(), nh = heart.V.rows(), to = c.dir.outer.T.rows(), th = heart.T.rows();
   // Outer and heart points and cells identical, same ids.
   EXPECT_TRUE(same_bits(m.V.topRows(no), c.dir.outer.V));
@@ -277,17 +277,17 @@ TEST(Remesh, ConformsExactlyByIds) {
 TEST(Remesh, IsDeterministic) {
   const Chain& c = chain();
   const TetMesh heart = moved_heart(c.dir.heart, {-4, 1, 2}, -5);
-  RemeshReport r1, r2;
+  remesh::RemeshReport r1, r2;
   // The default path: Gmsh Delaunay + the optimiser (no HXT, which is not byte-deterministic).
-  const TetMesh a = remesh_variant(c.dir, heart, c.table, {}, r1);
-  const TetMesh b = remesh_variant(c.dir, heart, c.table, {}, r2);
+  const TetMesh a = remesh::remesh_variant(c.dir, heart, c.table, {}, r1);
+  const TetMesh b = remesh::remesh_variant(c.dir, heart, c.table, {}, r2);
   EXPECT_EQ(r1.method, "gmsh delaunay + optimize");
   EXPECT_TRUE(same_bits(a.V, b.V));
   EXPECT_TRUE(a.T == b.T);
   // The overload that takes the outer part in (no copy) assembles the same model, every array.
-  HaloDir taken = c.dir;
-  RemeshReport r3;
-  const TetMesh d = remesh_variant(std::move(taken), heart, c.table, {}, r3);
+  remesh::HaloDir taken = c.dir;
+  remesh::RemeshReport r3;
+  const TetMesh d = remesh::remesh_variant(std::move(taken), heart, c.table, {}, r3);
   EXPECT_EQ(taken.outer.T.rows(), 0);
   EXPECT_TRUE(same_bits(a.V, d.V));
   EXPECT_TRUE(a.T == d.T);
@@ -304,9 +304,9 @@ TEST(Remesh, IsDeterministic) {
 TEST(Remesh, RefusesAHeartWithinTheClearanceBeforeMeshing) {
   const Chain& c = chain();
   const TetMesh heart = moved_heart(c.dir.heart, {30, 0, 0}, 0);
-  RemeshReport r;
+  remesh::RemeshReport r;
   try {
-    remesh_variant(c.dir, heart, c.table, {}, r);
+    remesh::remesh_variant(c.dir, heart, c.table, {}, r);
     FAIL() << "accepted";
   } catch (const AlgorithmError& e) {
     EXPECT_NE(std::string(e.what()).find("remesh: clearance"), std::string::npos) << e.what();
@@ -318,8 +318,8 @@ TEST(Remesh, RefusesAnotherConnectivity) {
   const Chain& c = chain();
   TetMesh heart = c.dir.heart;
   std::swap(heart.T(0, 0), heart.T(0, 1));
-  RemeshReport r;
-  EXPECT_THROW(remesh_variant(c.dir, heart, c.table, {}, r), UsageError);
+  remesh::RemeshReport r;
+  EXPECT_THROW(remesh::remesh_variant(c.dir, heart, c.table, {}, r), UsageError);
 }
 
 namespace {
@@ -347,12 +347,12 @@ Tris one_sided_faces(const Tets& T) {
 
 TEST(Morph, ReferenceRoundTripsAndZeroDisplacementIsTheReference) {
   const Chain& c = chain();
-  RemeshReport r;
-  const HaloReference ref = make_reference(c.dir, c.table, RemeshOptions{}, r);
+  remesh::RemeshReport r;
+  const remesh::HaloReference ref = remesh::make_reference(c.dir, c.table, remesh::RemeshOptions{}, r);
   EXPECT_GE(r.final.min_dihedral, 12);
   EXPECT_EQ(ref.boundary_points, c.dir.boundary_points);
-  write_reference("morph_ref.bin", ref);
-  const HaloReference back = read_reference("morph_ref.bin");
+  remesh::write_reference("morph_ref.bin", ref);
+  const remesh::HaloReference back = remesh::read_reference("morph_ref.bin");
   EXPECT_EQ(back.boundary_points, ref.boundary_points);
   EXPECT_EQ(back.heart_points, ref.heart_points);
   EXPECT_TRUE(same_bits(back.mesh.V, ref.mesh.V));
@@ -364,31 +364,31 @@ TEST(Morph, ReferenceRoundTripsAndZeroDisplacementIsTheReference) {
   EXPECT_TRUE(back.heart_tags == Eigen::Map<const Eigen::VectorXi>(heart_tags.data(), long(heart_tags.size())));
   {
     // A version-1 file (no tags, no triangles) is still read, the same but for those.
-    HaloReference v1 = ref;
+    remesh::HaloReference v1 = ref;
     v1.heart_tags.resize(0), v1.heart_triangles.resize(0, 3);
-    write_reference("morph_ref_v1.bin", v1);
+    remesh::write_reference("morph_ref_v1.bin", v1);
     std::string bytes = read_file("morph_ref_v1.bin");
     bytes.replace(15, 1, "1");
     bytes.erase(16 + 4 * 8, 2 * 8);  // the two counts of version 2 (both 0)
     write_atomically("morph_ref_v1.bin", [&](std::ostream& os) { os << bytes; });
-    const HaloReference old = read_reference("morph_ref_v1.bin");
+    const remesh::HaloReference old = remesh::read_reference("morph_ref_v1.bin");
     EXPECT_TRUE(same_bits(old.mesh.V, ref.mesh.V));
     EXPECT_EQ(old.mesh.T, ref.mesh.T);
     EXPECT_EQ(old.heart_points, ref.heart_points);
     EXPECT_EQ(old.heart_triangles.rows(), 0);
     // Heart triangles that do not use exactly the listed heart points are refused.
-    HaloReference wrong = ref;
+    remesh::HaloReference wrong = ref;
     wrong.heart_triangles = ref.heart_triangles.topRows(ref.heart_triangles.rows() / 2);
-    write_reference("morph_ref_bad.bin", wrong);
-    EXPECT_THROW(read_reference("morph_ref_bad.bin"), FormatError);
+    remesh::write_reference("morph_ref_bad.bin", wrong);
+    EXPECT_THROW(remesh::read_reference("morph_ref_bad.bin"), FormatError);
   }
   // The heart surface where it is: the Laplacian's right-hand side is zero, so the morph
   // returns the reference bit for bit in one step.
   const long ns = ref.boundary_points.size(), nh = ref.heart_points.size();
   const Tris boundary = one_sided_faces(ref.mesh.T);
-  MorphOptions mo;
-  MorphReport mr;
-  const RegionMesh m = morph_halo(ref, ref.mesh.V.middleRows(ns, nh), boundary, mo, mr);
+  remesh::MorphOptions mo;
+  remesh::MorphReport mr;
+  const remesh::RegionMesh m = remesh::morph_halo(ref, ref.mesh.V.middleRows(ns, nh), boundary, mo, mr);
   EXPECT_EQ(mr.steps, 1);
   EXPECT_EQ(mr.solves, 1);
   EXPECT_TRUE(same_bits(m.V, ref.mesh.V));
@@ -396,19 +396,19 @@ TEST(Morph, ReferenceRoundTripsAndZeroDisplacementIsTheReference) {
   // A heart surface moved by 3 mm: moved bit for bit, the halo boundary kept, nothing inverted.
   Points moved = ref.mesh.V.middleRows(ns, nh);
   moved.col(0).array() += 3.0;
-  MorphReport mr2;
-  const RegionMesh m2 = morph_halo(ref, moved, boundary, mo, mr2);
+  remesh::MorphReport mr2;
+  const remesh::RegionMesh m2 = remesh::morph_halo(ref, moved, boundary, mo, mr2);
   EXPECT_TRUE(same_bits(m2.V.middleRows(ns, nh), moved));
   EXPECT_TRUE(same_bits(m2.V.topRows(ns), ref.mesh.V.topRows(ns)));
-  EXPECT_EQ(check_region(m2, boundary, m2.V.topRows(ns + nh)), "");
+  EXPECT_EQ(remesh::check_region(m2, boundary, m2.V.topRows(ns + nh)), "");
   // Wrong inputs: a heart surface of another size; a file that is not a reference.
-  EXPECT_THROW(morph_halo(ref, moved.topRows(nh - 1), boundary, mo, mr2), UsageError);
-  write_reference("morph_ref.bin", ref);
+  EXPECT_THROW(remesh::morph_halo(ref, moved.topRows(nh - 1), boundary, mo, mr2), UsageError);
+  remesh::write_reference("morph_ref.bin", ref);
   std::FILE* f = std::fopen("morph_ref.bin", "r+b");
   ASSERT_NE(f, nullptr);
   std::fputs("NOT-A-REFERENCE!", f);
   std::fclose(f);
-  EXPECT_THROW(read_reference("morph_ref.bin"), FormatError);
+  EXPECT_THROW(remesh::read_reference("morph_ref.bin"), FormatError);
 }
 
 namespace {
@@ -459,15 +459,15 @@ BoxRegion box_region(const Eigen::Vector3d& hole_origin = {3, 3, 3}, bool pinche
 // fails on an unknown Gmsh option) and the result conforms; the note says what failed.
 TEST(Fill, FallsBackWhenGmshFails) {
   const BoxRegion r = box_region();
-  FillOptions o;
+  remesh::FillOptions o;
   o.seconds = 60;
   o.set = {{"Mesh.NoSuchOption", 1}};
-  EXPECT_THROW(fill_region(r.P, r.outside, {r.hole}, o), AlgorithmError);
+  EXPECT_THROW(remesh::fill_region(r.P, r.outside, {r.hole}, o), AlgorithmError);
   std::string note;
-  const RegionMesh m = fill_region_with_fallback(r.P, r.outside, {r.hole}, o, note);
+  const remesh::RegionMesh m = remesh::fill_region_with_fallback(r.P, r.outside, {r.hole}, o, note);
   Tris all(r.outside.rows() + r.hole.rows(), 3);
   all << r.outside, r.hole;
-  EXPECT_EQ(check_region(m, all, r.P), "");
+  EXPECT_EQ(remesh::check_region(m, all, r.P), "");
   EXPECT_NE(note.find("gmsh delaunay failed"), std::string::npos) << note;
   EXPECT_NE(note.find("succeeded"), std::string::npos) << note;
 }
@@ -476,13 +476,13 @@ TEST(Fill, FallsBackWhenGmshFails) {
 TEST(Fill, NonConformingFaceIsNamedWithItsPlace) {
   const BoxRegion r = box_region();
   std::string note;
-  const RegionMesh m = fill_region_with_fallback(r.P, r.outside, {r.hole}, {}, note);
+  const remesh::RegionMesh m = remesh::fill_region_with_fallback(r.P, r.outside, {r.hole}, {}, note);
   EXPECT_EQ(note, "");
   // One more "heart surface" triangle that no tet has: it is the only failure.
   Tris all(r.outside.rows() + r.hole.rows() + 1, 3);
   all << r.outside, r.hole, Eigen::RowVector3i(0, r.hole(0, 0), r.hole(0, 1));
-  EXPECT_EQ(check_region(m, all.topRows(all.rows() - 1), r.P), "");
-  const std::string bad = check_region(m, all, r.P, r.outside.rows());
+  EXPECT_EQ(remesh::check_region(m, all.topRows(all.rows() - 1), r.P), "");
+  const std::string bad = remesh::check_region(m, all, r.P, r.outside.rows());
   EXPECT_NE(bad.find("used by 0 tets"), std::string::npos) << bad;
   EXPECT_NE(bad.find(" mm, heart surface)"), std::string::npos) << bad;
 }
@@ -494,29 +494,29 @@ TEST(Fill, NonConformingFaceIsNamedWithItsPlace) {
 // naming an outer boundary face and a heart surface face and where.
 TEST(Fill, BoundaryDefectsAreNamed) {
   const BoxRegion ok = box_region();
-  const BoundaryDiagnosis good = diagnose_region_boundary(ok.P, ok.outside, {ok.hole});
+  const remesh::BoundaryDiagnosis good = remesh::diagnose_region_boundary(ok.P, ok.outside, {ok.hole});
   EXPECT_EQ(good.fatal, "");
   EXPECT_EQ(good.nonmanifold, "");
   const BoxRegion pinched = box_region({3, 3, 3}, true);
-  const BoundaryDiagnosis p = diagnose_region_boundary(pinched.P, pinched.outside, {pinched.hole});
+  const remesh::BoundaryDiagnosis p = remesh::diagnose_region_boundary(pinched.P, pinched.outside, {pinched.hole});
   EXPECT_EQ(p.fatal, "");
   EXPECT_NE(p.nonmanifold.find("the heart surface has"), std::string::npos) << p.nonmanifold;
   EXPECT_NE(p.nonmanifold.find("non-manifold edge"), std::string::npos) << p.nonmanifold;
   EXPECT_NE(p.nonmanifold.find("at (5.00, 5.00,"), std::string::npos) << p.nonmanifold;  // on the pinch x = y = 5
   std::string note;
-  if (gmsh_built()) {  // (the refusals below come before Gmsh, in every build)
-    const RegionMesh m = fill_region_with_fallback(pinched.P, pinched.outside, {pinched.hole}, {}, note);
+  if (remesh::gmsh_built()) {  // (the refusals below come before Gmsh, in every build)
+    const remesh::RegionMesh m = remesh::fill_region_with_fallback(pinched.P, pinched.outside, {pinched.hole}, {}, note);
     Tris all(pinched.outside.rows() + pinched.hole.rows(), 3);
     all << pinched.outside, pinched.hole;
-    EXPECT_EQ(check_region(m, all, pinched.P), "");
+    EXPECT_EQ(remesh::check_region(m, all, pinched.P), "");
   }
   for (const Eigen::Vector3d& origin : {Eigen::Vector3d(8, 3, 3), Eigen::Vector3d(3, -1.5, 4), Eigen::Vector3d(2.5, 3, 7.25)}) {
     const BoxRegion through = box_region(origin);
-    const std::string x = diagnose_region_boundary(through.P, through.outside, {through.hole}).fatal;
+    const std::string x = remesh::diagnose_region_boundary(through.P, through.outside, {through.hole}).fatal;
     EXPECT_NE(x.find("pair(s) of boundary faces intersect, e.g. outer boundary face ("), std::string::npos) << x;
     EXPECT_NE(x.find(" and heart surface face ("), std::string::npos) << x;
     try {
-      fill_region_with_fallback(through.P, through.outside, {through.hole}, {}, note);
+      remesh::fill_region_with_fallback(through.P, through.outside, {through.hole}, {}, note);
       ADD_FAILURE() << "a heart surface through the outer boundary must be refused";
     } catch (const AlgorithmError& e) {
       EXPECT_NE(std::string(e.what()).find("the region's boundary cannot be meshed: "), std::string::npos) << e.what();
@@ -524,7 +524,7 @@ TEST(Fill, BoundaryDefectsAreNamed) {
   }
   // A hole inside, close to but off the outer surface, is valid; an open hole is refused.
   const BoxRegion near = box_region({5.9, 3, 3});
-  EXPECT_EQ(diagnose_region_boundary(near.P, near.outside, {near.hole}).fatal, "");
-  const std::string open = diagnose_region_boundary(ok.P, ok.outside, {ok.hole.topRows(ok.hole.rows() - 1)}).fatal;
+  EXPECT_EQ(remesh::diagnose_region_boundary(near.P, near.outside, {near.hole}).fatal, "");
+  const std::string open = remesh::diagnose_region_boundary(ok.P, ok.outside, {ok.hole.topRows(ok.hole.rows() - 1)}).fatal;
   EXPECT_NE(open.find("the heart surface has 3 open edge(s)"), std::string::npos) << open;
 }

@@ -42,6 +42,8 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
 include(EcgtwinDependencies)
 include(EcgtwinLibrary)
 
+add_subdirectory(core)
+add_subdirectory(io)
 add_subdirectory(geometry)
 add_subdirectory(signal)
 add_subdirectory(cohort)

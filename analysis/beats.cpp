@@ -1,6 +1,6 @@
 #include "analysis/beats.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <algorithm>
 #include <cmath>

@@ -6,7 +6,7 @@
 #include "analysis/ecg_filter.h"
 #include "analysis/lead_checks.h"
 #include "analysis/r_peaks.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <Eigen/Core>
 #include <string>

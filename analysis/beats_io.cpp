@@ -1,6 +1,6 @@
 #include "analysis/beats_io.h"
 
-#include "geometry/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <cmath>
 #include <cstdio>

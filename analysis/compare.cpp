@@ -1,6 +1,6 @@
 #include "analysis/compare.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <cmath>
 #include <cstdio>

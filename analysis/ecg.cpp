@@ -2,8 +2,8 @@
 
 #include "analysis/ecg_csv.h"
 #include "analysis/wfdb.h"
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
 
 namespace ecgtwin::analysis {
 

@@ -1,8 +1,8 @@
 #include "analysis/ecg_csv.h"
 
-#include "geometry/parse_number.h"
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
+#include "core/parse_number.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,7 +1,7 @@
 #include "analysis/r_peaks.h"
 
 #include "analysis/sos_filter.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <algorithm>
 #include <cmath>

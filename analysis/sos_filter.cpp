@@ -1,6 +1,6 @@
 #include "analysis/sos_filter.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <algorithm>
 #include <array>

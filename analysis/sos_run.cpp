@@ -13,7 +13,7 @@
 // (one padded column pair), never the whole matrix.
 #include "analysis/sos_filter.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <algorithm>
 #include <string>

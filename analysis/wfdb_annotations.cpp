@@ -1,8 +1,8 @@
 // WFDB annotation files in MIT format.
 #include "analysis/wfdb.h"
 
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
 
 namespace ecgtwin::analysis {
 namespace {

@@ -1,8 +1,8 @@
 // Reading the signal files of a WFDB record (formats 16 and 212, with byte offsets).
 #include "analysis/wfdb.h"
 
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
 
 #include <cstdint>
 #include <cstring>

@@ -5,5 +5,5 @@ ecgtwin_library(anatomy
    fibres.cpp generate_anatomy.cpp heart_surface.cpp improve_slivers.cpp mesh_labelled_domain.cpp
    mesh_statistics.cpp outer_layers.cpp sites.cpp skin_layer.cpp tissue_repair.cpp torso_fit.cpp
    torso_geometry.cpp transmural.cpp wall_islands.cpp
-  PUBLIC ecgtwin::geometry
-  PRIVATE CGAL::CGAL SuiteSparse::CHOLMOD)
+  PUBLIC ecgtwin::core ecgtwin::geometry
+  PRIVATE ecgtwin::io CGAL::CGAL SuiteSparse::CHOLMOD)

@@ -6,7 +6,7 @@
 /// circumferential direction, counterclockwise seen from the base):
 ///   helix alpha = alpha_endo + (alpha_epi - alpha_endo) · phi_tet,
 ///   fibre f = cos(alpha) c + sin(alpha) l,  sheet s = t.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <vector>
 

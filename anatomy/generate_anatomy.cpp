@@ -13,9 +13,9 @@
 #include "anatomy/torso_fit.h"
 #include "anatomy/transmural.h"
 #include "anatomy/wall_islands.h"
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 #include "geometry/tag_table.h"
 
 #include <Eigen/Geometry>

@@ -4,7 +4,7 @@
 /// removal -> skin layer -> transmural Laplace -> endocardial layer -> rule-based fibres
 /// -> stimuli, landmarks and the sidecar. Formats and every dimension: docs/anatomy.md.
 #include "anatomy/torso_geometry.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <functional>
 #include <nlohmann/json.hpp>

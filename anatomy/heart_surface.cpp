@@ -1,7 +1,7 @@
 #include "anatomy/heart_surface.h"
 
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>

@@ -5,7 +5,7 @@
 /// maximises the smallest dihedral angle over the vertex's tets. Connectivity and tags
 /// never change; a vertex moves at most `max_move` times its shortest incident edge in
 /// total, so interfaces move by a fraction of the local mesh size.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <vector>
 

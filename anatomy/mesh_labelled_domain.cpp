@@ -1,7 +1,7 @@
 // The one translation unit of ecgtwin that instantiates CGAL Mesh_3 (slow to compile).
 #include "anatomy/mesh_labelled_domain.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Labeled_mesh_domain_3.h>

@@ -3,7 +3,7 @@
 /// outside) with CGAL Mesh_3 (Labeled_mesh_domain_3, sequential, no feature protection),
 /// followed by optional Lloyd/ODT smoothing and perturb + exude for sliver removal.
 /// This file pair holds ALL the CGAL Mesh_3 template instantiation of ecgtwin::anatomy.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <functional>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// Quality and volume statistics of a tet mesh, as recorded in the anatomy sidecar.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <array>
 #include <map>

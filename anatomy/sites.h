@@ -2,7 +2,7 @@
 /// Fascicle root sites (stimuli.json) and 12-lead electrode targets (landmarks.json) of
 /// the analytic model; positions and sources in docs/anatomy.md.
 #include "anatomy/torso_geometry.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <nlohmann/json.hpp>
 #include <vector>

@@ -2,7 +2,7 @@
 
 #include "anatomy/mesh_statistics.h"
 #include "geometry/boundary.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <algorithm>
 #include <map>

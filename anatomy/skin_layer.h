@@ -4,7 +4,7 @@
 /// prism split into 3 tets by the global-index rule of Dompierre, Labbé, Vallet and
 /// Camarero (1999), "How to subdivide pyramids, prisms and hexahedra into tetrahedra",
 /// so that neighbouring prisms share conforming faces. The existing tets are not moved.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <array>
 #include <functional>

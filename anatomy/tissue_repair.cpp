@@ -1,6 +1,6 @@
 #include "anatomy/tissue_repair.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/mesh_defects.h"
 #include "geometry/submesh.h"
 #include "geometry/tag_table.h"

@@ -5,7 +5,7 @@
 /// of base between the LV and RV openings) breaks them. repair_tissue_submeshes re-tags
 /// the few tets around each such edge or vertex; check_tissue_submeshes refuses what is
 /// left. docs/anatomy.md, "Checks after meshing".
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <string>
 #include <vector>

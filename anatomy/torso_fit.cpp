@@ -3,7 +3,7 @@
 // keep their clearances.
 #include "anatomy/torso_fit.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <Eigen/Geometry>
 

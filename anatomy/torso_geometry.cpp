@@ -1,7 +1,7 @@
 #include "anatomy/torso_geometry.h"
 #include "anatomy/tissue_tags.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/tag_table.h"
 
 #include <Eigen/Geometry>

@@ -1,6 +1,6 @@
 #include "anatomy/transmural.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <cholmod.h>
 #include <Eigen/Dense>

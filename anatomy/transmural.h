@@ -4,7 +4,7 @@
 /// epicardial nodes (natural Neumann condition elsewhere, e.g. on the base). One sparse
 /// Cholesky factorisation (CHOLMOD, simplicial so that the result does not depend on the
 /// BLAS thread count).
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <vector>
 

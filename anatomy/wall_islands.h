@@ -3,7 +3,7 @@
 /// tets inside a blood pool or against the base, touching the wall through passive tissue
 /// only). No stimulus can reach them, so `eikonal` would refuse the model; they are given
 /// back to the passive tissue around them here, before the wall is used.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 namespace ecgtwin::anatomy {
 

@@ -33,6 +33,6 @@ target_compile_options(ecgtwin PRIVATE -Wall -Wextra)
 # cholmod_on_demand.cpp includes cholmod.h; the libraries link CHOLMOD PRIVATE, so its
 # headers do not reach the binary through them.
 target_include_directories(ecgtwin SYSTEM PRIVATE "${CHOLMOD_INCLUDE_DIR}")
-target_link_libraries(ecgtwin PRIVATE CLI11::CLI11 TBB::tbb ecgtwin::geometry ecgtwin::cohort ecgtwin::remesh
+target_link_libraries(ecgtwin PRIVATE CLI11::CLI11 TBB::tbb ecgtwin::core ecgtwin::io ecgtwin::geometry ecgtwin::cohort ecgtwin::remesh
   ecgtwin::anatomy ecgtwin::coords ecgtwin::forward ecgtwin::analysis ${CMAKE_DL_LIBS})
 install(TARGETS ecgtwin RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT runtime)

@@ -7,8 +7,8 @@
 // the binary; the libraries and the tests still link it directly. The function types are
 // taken from cholmod.h (decltype), so a changed signature fails to compile; a call of a
 // CHOLMOD function not forwarded here fails to link the binary.
-#include "geometry/errors.h"
-#include "geometry/process.h"
+#include "core/errors.h"
+#include "core/process.h"
 
 #include <cholmod.h>
 #include <dlfcn.h>

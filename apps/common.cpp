@@ -1,8 +1,8 @@
 #include "common.h"
 
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/parse_number.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "core/parse_number.h"
 
 #include <cmath>
 #include <iostream>

@@ -8,9 +8,9 @@
 // Every verb runs inside one OutputStaging: its outputs appear together or not at all.
 #include "common.h"
 #include "ecgtwin_version.h"
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/process.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "core/process.h"
 #include "verbs_generated.h"
 
 #include <CLI/CLI.hpp>

@@ -7,14 +7,16 @@
 # Entry "NAME:USES" (USES comma-separated, empty for none). apps/ may use every library; a
 # library may never include apps/ or the CLI (CLI11).
 set(ECGTWIN_LAYERS
-  "geometry:"
-  "signal:geometry"
-  "cohort:geometry"
-  "analysis:geometry,signal"
-  "anatomy:geometry"
-  "remesh:geometry"
-  "coords:geometry"
-  "forward:geometry,signal")
+  "core:"
+  "io:core"
+  "geometry:core,io"
+  "signal:core"
+  "cohort:core,geometry"
+  "analysis:core,signal"
+  "anatomy:core,io,geometry"
+  "remesh:core,io,geometry"
+  "coords:core,io,geometry"
+  "forward:core,io,geometry,signal")
 
 # ecgtwin_layer_uses(OUT name): the libraries `name` may use (a list), or NOTFOUND when
 # `name` is not in the table.

@@ -6,7 +6,7 @@
 # - PUBLIC: what its headers include (dependents get it too); PRIVATE: what only its .cpp
 #   files use. The ecgtwin:: libraries among them must be allowed by the layer table
 #   (cmake/EcgtwinLayers.cmake).
-# - Include paths are from the project root (#include "geometry/mesh.h"), but each library
+# - Include paths are from the project root (#include "core/mesh.h"), but each library
 #   exports only its own folder: the include root ${PROJECT_BINARY_DIR}/include/NAME holds
 #   one link, NAME -> the folder. A library therefore sees the headers of itself and of
 #   the libraries it links, nothing else. Once installed, headers are under

@@ -3,5 +3,5 @@
 # uses geometry's axes, transformations and clearance, nothing else.
 ecgtwin_library(cohort
   SOURCES cohort.cpp sobol.cpp
-  PUBLIC ecgtwin::geometry Eigen3::Eigen
+  PUBLIC ecgtwin::core ecgtwin::geometry Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json)

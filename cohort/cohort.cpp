@@ -1,8 +1,8 @@
 #include "cohort/cohort.h"
 
 #include "cohort/sobol.h"
-#include "geometry/errors.h"
-#include "geometry/parse_number.h"
+#include "core/errors.h"
+#include "core/parse_number.h"
 
 #include <nlohmann/json.hpp>
 

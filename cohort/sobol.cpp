@@ -1,6 +1,6 @@
 #include "cohort/sobol.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <string>
 

@@ -3,5 +3,5 @@ ecgtwin_library(coords
   SOURCES
    electrode_sets.cpp electrodes.cpp layout_io.cpp nearest_node.cpp perturb.cpp
    ray_cast.cpp sections.cpp skin.cpp utc.cpp utc_io.cpp
-  PUBLIC ecgtwin::geometry
+  PUBLIC ecgtwin::core ecgtwin::io ecgtwin::geometry
   PRIVATE embree TBB::tbb)

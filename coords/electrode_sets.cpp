@@ -1,8 +1,8 @@
 #include "coords/electrode_sets.h"
 
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/io/vtx.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "io/vtx.h"
 
 #include <nlohmann/json.hpp>
 

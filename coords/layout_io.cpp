@@ -1,11 +1,11 @@
 // read_layout (declared in electrode_sets.h): the standard layout, JSON, openCARP .vtx/.pts.
 #include "coords/electrode_sets.h"
-#include "geometry/json_file.h"
+#include "core/json_file.h"
 
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/io/pts.h"
-#include "geometry/io/vtx.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "io/pts.h"
+#include "io/vtx.h"
 
 #include <limits>
 #include <nlohmann/json.hpp>

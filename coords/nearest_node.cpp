@@ -1,6 +1,6 @@
 #include "coords/nearest_node.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <algorithm>
 #include <cmath>

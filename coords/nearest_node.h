@@ -1,7 +1,7 @@
 #pragma once
 /// Nearest point queries on a point cloud through a uniform grid (exact, deterministic:
 /// ties go to the smallest id).
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <cstdint>
 #include <vector>

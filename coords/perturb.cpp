@@ -1,6 +1,6 @@
 #include "coords/perturb.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -1,6 +1,6 @@
 #include "coords/ray_cast.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <embree3/rtcore.h>
 #include <limits>

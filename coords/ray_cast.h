@@ -1,7 +1,7 @@
 #pragma once
 /// Outermost ray hits on a triangle surface, with Embree 3 (float BVH) and the hit point
 /// refined in double precision on the hit triangle's plane; and a brute-force reference.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <memory>
 #include <optional>

@@ -1,7 +1,7 @@
 #pragma once
 /// Cross-sections of a triangle surface by planes of constant height along an axis, and
 /// the open boundaries (holes, cut ends) of the surface. Building blocks of UTC.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <vector>
 

@@ -1,7 +1,7 @@
 #include "coords/skin.h"
 
 #include "geometry/boundary.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <algorithm>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// The skin surface on which UTC live.
-#include "geometry/io/read_mesh.h"
+#include "io/read_mesh.h"
 #include "geometry/tag_table.h"
 
 #include <string>

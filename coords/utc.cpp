@@ -1,7 +1,7 @@
 #include "coords/utc.h"
 
 #include "coords/sections.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <algorithm>
 #include <cmath>

@@ -8,7 +8,7 @@
 ///       towards the subject's left, ±1 on the posterior midline.
 /// The cross-section centroid is sampled on `sections` planes and interpolated linearly
 /// in height (held constant outside the band).
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <vector>
 

@@ -7,7 +7,7 @@ ecgtwin_library(forward
    eikonal_breakthrough.cpp eikonal_solver.cpp eikonal_stimuli.cpp
    eikonal_verification.cpp lead_weights.cpp leadfield.cpp linear_solver.cpp sources.cpp
    stiffness.cpp stimuli_submesh.cpp ventricle_coordinate.cpp
-  PUBLIC ecgtwin::geometry ecgtwin::signal
+  PUBLIC ecgtwin::core ecgtwin::io ecgtwin::geometry ecgtwin::signal
   PRIVATE SuiteSparse::CHOLMOD TBB::tbb Threads::Threads ${CMAKE_DL_LIBS})
 # The Eikonal rounds take millions of square roots of non-negative numbers: without errno
 # (which no code here reads) they are one instruction each, with the same results.

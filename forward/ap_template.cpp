@@ -1,8 +1,8 @@
 #include "forward/ap_template.h"
 
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/json_file.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "core/json_file.h"
 
 #include <nlohmann/json.hpp>
 

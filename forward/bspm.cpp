@@ -2,13 +2,13 @@
 
 #include "forward/ecg_simulation.h"
 #include "forward/leadfield.h"
-#include "geometry/atomic_file.h"
+#include "core/atomic_file.h"
 #include "geometry/boundary.h"
-#include "geometry/errors.h"
-#include "geometry/io/igb.h"
-#include "geometry/io/read_mesh.h"
+#include "core/errors.h"
+#include "io/igb.h"
+#include "io/read_mesh.h"
 #include "geometry/mesh_hash.h"
-#include "geometry/parse_number.h"
+#include "core/parse_number.h"
 
 #include <nlohmann/json.hpp>
 

@@ -2,7 +2,7 @@
 #include "forward/calibration.h"
 
 #include "forward/eikonal_activation.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <nlopt.hpp>
 

@@ -26,7 +26,7 @@
 #include "forward/ecg_simulation.h"
 #include "forward/eikonal_stimuli.h"
 #include "forward/lead_weights.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/tag_table.h"
 
 #include <functional>

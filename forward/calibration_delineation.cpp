@@ -1,8 +1,8 @@
 // Fiducial points of an ECG and the fit of a model's ECG to a beat (calibration.h).
 #include "forward/calibration.h"
 
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
 
 #include <nlohmann/json.hpp>
 

@@ -2,7 +2,7 @@
 /// Per-tissue conductivities (S/m) and the per-tet conductivity tensors built from them.
 /// conductivity.json: {"units": "S/m", "tissues": {"lungs": 0.06, ...},
 ///                     "heart": {"intra_long": .., "intra_trans": .., "extra_long": .., "extra_trans": ..}}
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/tag_table.h"
 
 #include <map>

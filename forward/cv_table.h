@@ -8,7 +8,7 @@
 /// velocities; `"NAME": null` makes a tissue passive. Tissues without velocities (blood
 /// pools, torso) are passive: no front crosses them.
 #include "forward/eikonal.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/tag_table.h"
 
 #include <map>

@@ -1,6 +1,6 @@
 #include "forward/ecg_leads.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <algorithm>
 #include <cmath>

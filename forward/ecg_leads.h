@@ -3,7 +3,7 @@
 /// instant at a time (never stored as nodes × time), and the 12 standard leads from the
 /// nine electrodes R, L, F, V1..V6 with Wilson's central terminal.
 #include "signal/ecg.h"
-#include "geometry/io/npy.h"
+#include "io/npy.h"
 
 #include <functional>
 #include <string>

@@ -2,8 +2,8 @@
 
 #include "forward/ecg_leads.h"
 #include "forward/ventricle_coordinate.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 #include "geometry/mesh_hash.h"
 #include "geometry/submesh.h"
 

@@ -7,7 +7,7 @@
 #include "signal/ecg.h"
 #include "forward/ap_template.h"
 #include "forward/lead_weights.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 namespace ecgtwin::forward {
 

@@ -3,8 +3,8 @@
 #include "forward/eikonal_solver.h"
 #include "forward/eikonal_factor.h"
 #include "forward/eikonal_local.h"
-#include "geometry/errors.h"
-#include "geometry/huge_pages.h"
+#include "core/errors.h"
+#include "core/huge_pages.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>

@@ -4,7 +4,7 @@
 /// update (minimum over the opposite face of linearly interpolated T plus the metric
 /// distance, in closed form), iterated Jacobi-style: every round reads the values of the
 /// previous round only, so the result is byte-identical at any thread count.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <Eigen/Core>
 

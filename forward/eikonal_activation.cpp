@@ -1,6 +1,6 @@
 #include "forward/eikonal_activation.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <cmath>
 #include <limits>

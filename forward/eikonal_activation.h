@@ -4,7 +4,7 @@
 #include "forward/cv_table.h"
 #include "forward/eikonal.h"
 #include "forward/eikonal_stimuli.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <string>
 #include <vector>

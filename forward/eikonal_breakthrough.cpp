@@ -1,7 +1,7 @@
 #include "forward/eikonal_breakthrough.h"
 
 #include "geometry/boundary.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <algorithm>
 #include <cmath>

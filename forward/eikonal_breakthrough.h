@@ -1,7 +1,7 @@
 #pragma once
 /// Epicardial breakthrough sites of an activation map: where the excitation first reaches
 /// the outer surface of the heart muscle.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/tag_table.h"
 
 #include <string>

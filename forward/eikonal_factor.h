@@ -3,7 +3,7 @@
 /// (EikonalOptions::sources; docs/forward_eikonal.md, Method).
 #include "forward/eikonal.h"
 #include "forward/eikonal_local.h"
-#include "geometry/huge_pages.h"
+#include "core/huge_pages.h"
 
 #include <algorithm>
 #include <array>

@@ -4,7 +4,7 @@
 /// in eikonal_solver.cpp. The solver itself (its rounds) is in eikonal.cpp.
 #include "forward/eikonal.h"
 #include "forward/eikonal_local.h"
-#include "geometry/huge_pages.h"
+#include "core/huge_pages.h"
 
 #include <algorithm>
 #include <cstdlib>

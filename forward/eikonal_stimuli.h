@@ -6,7 +6,7 @@
 /// Node ids are 0-based ids of the mesh given to `ecgtwin eikonal`. A centre/radius site
 /// stimulates every node of an active tet within `radius` of `centre`, at the exact time
 /// from the centre; a node site stimulates its nodes at one onset.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <array>
 #include <string>

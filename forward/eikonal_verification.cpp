@@ -1,5 +1,5 @@
 #include "forward/eikonal_verification.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/make_block.h"
 #include "geometry/tag_table.h"
 

@@ -48,7 +48,7 @@ std::vector<BandError> band_errors(const Points& V, const Eigen::VectorXd& compu
 
 } // namespace ecgtwin::forward
 
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include <cstdint>
 
 namespace ecgtwin::forward {

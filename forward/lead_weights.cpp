@@ -1,10 +1,10 @@
 #include "forward/lead_weights.h"
 
 #include "forward/leadfield.h"
-#include "geometry/atomic_file.h"
+#include "core/atomic_file.h"
 #include "geometry/boundary.h"
-#include "geometry/errors.h"
-#include "geometry/json_file.h"
+#include "core/errors.h"
+#include "core/json_file.h"
 #include "geometry/mesh_hash.h"
 
 #include <algorithm>

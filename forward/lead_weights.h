@@ -5,7 +5,7 @@
 /// reference, solver) beside `lf.npy` (W, float64, C order; np.load reads it).
 #include "forward/conductivity.h"
 #include "forward/linear_solver.h"
-#include "geometry/io/npy.h"
+#include "io/npy.h"
 
 #include <string>
 #include <vector>

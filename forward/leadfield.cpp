@@ -1,7 +1,7 @@
 #include "forward/leadfield.h"
 
-#include "geometry/parse_number.h"
-#include "geometry/errors.h"
+#include "core/parse_number.h"
+#include "core/errors.h"
 
 #include <cholmod.h>
 

@@ -2,8 +2,8 @@
 
 #include "forward/amg_module.h"
 #include "forward/leadfield.h"
-#include "geometry/errors.h"
-#include "geometry/process.h"
+#include "core/errors.h"
+#include "core/process.h"
 
 #include <algorithm>
 #include <cmath>

@@ -66,7 +66,7 @@ SparseMatrix grounded_matrix(const SparseMatrix& K, int ground, bool lower_only)
 /// 0.25, extended+i interpolation truncated to 4, symmetric Gauss-Seidel), one process.
 /// hypre and MPI live in a module opened on the first set-up (forward/amg_module.h); it
 /// starts MPI itself (MPI_Init if not yet initialised, finalised at exit through
-/// geometry/process.h), so no mpirun is needed. Throws UsageError if this build has no
+/// core/process.h), so no mpirun is needed. Throws UsageError if this build has no
 /// AMG solver (ECGTWIN_WITH_AMG=OFF), AlgorithmError if its module cannot be opened.
 class GroundedAmg final : public GroundedSolver {
 public:

@@ -1,6 +1,6 @@
 #include "forward/sources.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <tbb/parallel_for.h>
 

@@ -1,8 +1,8 @@
 #pragma once
 /// Transmembrane sources V_m(x, t) from activation times and the AP template. Their
-/// openCARP .igb time series are read and written by geometry/io/igb.h.
+/// openCARP .igb time series are read and written by io/igb.h.
 #include "forward/ap_template.h"
-#include "geometry/io/igb.h"
+#include "io/igb.h"
 
 #include <Eigen/Core>
 

@@ -1,6 +1,6 @@
 #include "forward/stiffness.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <Eigen/LU>
 #include <tbb/enumerable_thread_specific.h>

@@ -1,6 +1,6 @@
 #pragma once
 /// P1 finite-element stiffness matrices of tetrahedral meshes.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/mesh_quality.h"  // tet_gradients
 
 #include <Eigen/Sparse>

@@ -1,9 +1,9 @@
 #include "forward/stimuli_submesh.h"
 
 #include "forward/eikonal_stimuli.h"
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/json_file.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "core/json_file.h"
 
 #include <nlohmann/json.hpp>
 

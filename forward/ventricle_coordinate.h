@@ -1,7 +1,7 @@
 #pragma once
 /// The LV–RV coordinate of a ventricular mesh, for the left–right APD difference of the
 /// source model (ap.json `lvrv_ms`, docs/source_model.md).
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/tag_table.h"
 
 #include <Eigen/Core>

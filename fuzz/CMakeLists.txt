@@ -1,5 +1,5 @@
 # libFuzzer targets, one per reader, as a small project of its own: it compiles the mesh
-# I/O sources (geometry/io/*.cpp and the few core files they use) directly with
+# I/O sources (io/*.cpp and the few core files they use) directly with
 # -fsanitize=fuzzer,address,undefined, not the whole geometry library.
 # Run everything with one command: bash fuzz/run.sh [seconds per target].
 cmake_minimum_required(VERSION 3.22)
@@ -17,10 +17,10 @@ find_package(TBB REQUIRED)
 find_package(assimp REQUIRED)
 
 set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-file(GLOB io_sources CONFIGURE_DEPENDS "${ECGTWIN_ROOT}/geometry/io/*.cpp")
-add_library(fuzz_io STATIC ${io_sources} "${ECGTWIN_ROOT}/geometry/errors.cpp"
-  "${ECGTWIN_ROOT}/geometry/atomic_file.cpp" "${ECGTWIN_ROOT}/geometry/mesh.cpp"
-  "${ECGTWIN_ROOT}/geometry/parse_number.cpp")
+file(GLOB io_sources CONFIGURE_DEPENDS "${ECGTWIN_ROOT}/io/*.cpp")
+add_library(fuzz_io STATIC ${io_sources} "${ECGTWIN_ROOT}/core/errors.cpp"
+  "${ECGTWIN_ROOT}/core/atomic_file.cpp" "${ECGTWIN_ROOT}/core/mesh.cpp"
+  "${ECGTWIN_ROOT}/core/parse_number.cpp")
 target_include_directories(fuzz_io PUBLIC "${ECGTWIN_ROOT}")
 target_compile_options(fuzz_io PUBLIC -g -O1 ${sanitizers} -fsanitize=fuzzer-no-link)
 target_link_libraries(fuzz_io PUBLIC Eigen3::Eigen ZLIB::ZLIB TBB::tbb assimp::assimp)
@@ -32,7 +32,7 @@ foreach(target vtu vtp vtk opencarp msh medit assimp ply json wfdb arrays)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer ${sanitizers})
 endforeach()
 # The JSON readers and the WFDB / ECG CSV readers, compiled into their targets only.
-target_sources(fuzz_json PRIVATE "${ECGTWIN_ROOT}/geometry/json_file.cpp" "${ECGTWIN_ROOT}/geometry/tag_table.cpp"
+target_sources(fuzz_json PRIVATE "${ECGTWIN_ROOT}/core/json_file.cpp" "${ECGTWIN_ROOT}/geometry/tag_table.cpp"
   "${ECGTWIN_ROOT}/forward/conductivity.cpp")
 file(GLOB wfdb_sources "${ECGTWIN_ROOT}/analysis/wfdb*.cpp")
 target_sources(fuzz_wfdb PRIVATE ${wfdb_sources} "${ECGTWIN_ROOT}/analysis/ecg_csv.cpp" "${ECGTWIN_ROOT}/analysis/ecg.cpp"

@@ -3,18 +3,18 @@
 // Library errors (FormatError/IoError, UsageError) are the expected outcome of bad input;
 // anything else (a crash, a sanitizer report, another exception, bad_alloc from an
 // unchecked count) is a bug.
-#include "geometry/errors.h"
-#include "geometry/io/formats.h"
+#include "core/errors.h"
+#include "io/formats.h"
 #if defined(FUZZ_json)
 #include "forward/conductivity.h"
-#include "geometry/json_file.h"
+#include "core/json_file.h"
 #include "geometry/tag_table.h"
 #endif
 #if defined(FUZZ_arrays)
-#include "geometry/io/dat.h"
-#include "geometry/io/igb.h"
-#include "geometry/io/npy.h"
-#include "geometry/io/vtx.h"
+#include "io/dat.h"
+#include "io/igb.h"
+#include "io/npy.h"
+#include "io/vtx.h"
 #endif
 #if defined(FUZZ_wfdb)
 #include "analysis/ecg_csv.h"

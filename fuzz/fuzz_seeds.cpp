@@ -1,10 +1,10 @@
 // Writes small valid meshes in every format into DIR/<target>/ (seed corpus of fuzz/run.sh),
 // in the input layout of each fuzz target (see fuzz_reader.cpp).
-#include "geometry/io/dat.h"
-#include "geometry/io/formats.h"
-#include "geometry/io/igb.h"
-#include "geometry/io/npy.h"
-#include "geometry/io/vtx.h"
+#include "io/dat.h"
+#include "io/formats.h"
+#include "io/igb.h"
+#include "io/npy.h"
+#include "io/vtx.h"
 #include "geometry/make_block.h"
 
 #include <fstream>

@@ -1,9 +1,9 @@
 #include "geometry/axes.h"
 #include "geometry/axes_long_axis.h"
-#include "geometry/json_file.h"
+#include "core/json_file.h"
 
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

@@ -1,7 +1,7 @@
 #pragma once
 /// Cardiac eigenaxes and torso axes, and their JSON file axes.json
 /// (schema in docs/axes_transform.md). Units: mm for positions, mm² for eigenvalues.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/tag_table.h"
 
 #include <string>

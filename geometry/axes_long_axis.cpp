@@ -3,7 +3,7 @@
 // and the rule that chooses among them.
 #include "geometry/axes_long_axis.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

@@ -3,7 +3,7 @@
 /// it): the long-axis candidates of compute_axes (pca, base_normal from the blood
 /// pools' openings, lv_cavity, apex_base) and the rule that picks AB among them.
 #include "geometry/axes.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <Eigen/Core>
 #include <string>

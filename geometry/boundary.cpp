@@ -1,6 +1,6 @@
 #include "geometry/boundary.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <algorithm>
 #include <tbb/blocked_range.h>

@@ -2,7 +2,7 @@
 /// Boundary surfaces of tag sets in a tetrahedral mesh, the interface between two tag
 /// sets, and the sorted face table both are built on. Results keep the parent mesh's
 /// point ids; to_surface() compacts them into a SurfaceMesh with a "parent_id" map.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/mesh_defects.h"
 
 #include <cstdint>

@@ -1,11 +1,11 @@
 #include "geometry/clearance.h"
-#include "geometry/json_file.h"
+#include "core/json_file.h"
 
-#include "geometry/atomic_file.h"
-#include "geometry/parse_number.h"
+#include "core/atomic_file.h"
+#include "core/parse_number.h"
 #include "geometry/boundary.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>

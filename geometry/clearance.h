@@ -1,7 +1,7 @@
 #pragma once
 /// Clearance of a moved heart: the minimum distance between its boundary surface and the
 /// halo sphere, or (without a halo) the torso's tissue surfaces. Units: mm.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/tag_table.h"
 
 #include <memory>

@@ -1,6 +1,6 @@
 #include "geometry/make_block.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <array>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// Structured tetrahedral meshes of a box, for tests, verification and benchmarks.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 namespace ecgtwin {
 

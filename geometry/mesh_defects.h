@@ -23,7 +23,7 @@
 ///   than one fan (connected through boundary edges at that vertex), e.g. two tets meeting
 ///   only at a vertex (entity: point id).
 /// The face and edge checks skip tets with out-of-range or repeated ids.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <map>
 #include <string>

@@ -2,7 +2,7 @@
 /// A 64-bit fingerprint of a mesh's geometry and topology (FNV-1a over the raw bytes of
 /// points, tets and tags), so that files derived from a mesh (lead weights, activation)
 /// can refuse a different mesh. Not cryptographic.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <string>
 

@@ -3,7 +3,7 @@
 /// radius-edge ratio per tet, per-tag volumes, and summaries with percentiles and a
 /// dihedral histogram. Per-tet arrays are computed in parallel (TBB); every reduction runs
 /// in a fixed order, so results do not depend on the thread count.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <array>
 #include <vector>

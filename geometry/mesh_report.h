@@ -4,7 +4,7 @@
 /// closedness, orientation, area and enclosed volume of a surface. As JSON (schema in
 /// docs/mesh_tools.md, lengths in mm, volumes in mm³, areas in mm², angles in degrees)
 /// and as human-readable text made from that JSON.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/mesh_defects.h"
 #include "geometry/mesh_quality.h"
 #include "geometry/tag_table.h"

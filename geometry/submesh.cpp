@@ -1,8 +1,8 @@
 #include "geometry/submesh.h"
 
-#include "geometry/atomic_file.h"
-#include "geometry/parse_number.h"
-#include "geometry/errors.h"
+#include "core/atomic_file.h"
+#include "core/parse_number.h"
+#include "core/errors.h"
 
 #include <algorithm>
 #include <cstdint>

@@ -1,7 +1,7 @@
 #pragma once
 /// Submeshes cut out of a tetrahedral mesh by tag, with the index maps back to the parent
 /// (meshtool's `.nod` and `.eidx`), and the reader/writer of those maps.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/tag_table.h"
 
 #include <string>

@@ -1,9 +1,9 @@
 #include "geometry/transform.h"
-#include "geometry/json_file.h"
+#include "core/json_file.h"
 
-#include "geometry/atomic_file.h"
-#include "geometry/parse_number.h"
-#include "geometry/errors.h"
+#include "core/atomic_file.h"
+#include "core/parse_number.h"
+#include "core/errors.h"
 
 #include <cmath>
 #include <cstdio>

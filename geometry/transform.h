@@ -4,7 +4,7 @@
 /// centre of mass, composed in a given order, as one 4×4 matrix; their JSON file
 /// transform.json (schema in docs/axes_transform.md). Units: mm, degrees.
 #include "geometry/axes.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/tag_table.h"
 
 #include <nlohmann/json_fwd.hpp>

@@ -7,8 +7,8 @@ ecgtwin_library(remesh
    boundary_check.cpp bounded.cpp carve.cpp fill.cpp gmsh_on_demand.cpp halo.cpp
    halo_cache.cpp halo_io.cpp improve.cpp morph.cpp optimize.cpp
    optimize_mesh.cpp optimize_smooth.cpp remesh.cpp remesh_report.cpp
-  PUBLIC ecgtwin::geometry
-  PRIVATE CGAL::CGAL TBB::tbb ${CMAKE_DL_LIBS})
+  PUBLIC ecgtwin::core ecgtwin::geometry
+  PRIVATE ecgtwin::io CGAL::CGAL TBB::tbb ${CMAKE_DL_LIBS})
 if(ECGTWIN_WITH_GMSH) # else fill.cpp refuses (remesh/fill.h: gmsh_built)
   find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
   find_library(GMSH_LIBRARY gmsh REQUIRED)

@@ -3,7 +3,7 @@
 /// boundary that does not define a region is refused before Gmsh runs, and what can make
 /// Gmsh's boundary recovery fail ("boundary face ... is used by 0 tets", or HXT's "unknown
 /// exception") is named in the error when every attempt fails.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <string>
 #include <vector>

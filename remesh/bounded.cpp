@@ -1,6 +1,6 @@
 #include "remesh/bounded.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <cerrno>
 #include <chrono>

@@ -3,8 +3,8 @@
 /// are added to or removed from the region until its boundary against the rest of the
 /// mesh is a closed 2-manifold without thin notches, so that the region can be meshed
 /// again against that boundary with good dihedral angles (docs/remesh.md). Units: deg.
-#include "geometry/errors.h"
-#include "geometry/mesh.h"
+#include "core/errors.h"
+#include "core/mesh.h"
 
 #include <array>
 #include <utility>

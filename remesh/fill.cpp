@@ -1,6 +1,6 @@
 #include "remesh/fill.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/mesh_quality.h"
 #include "remesh/boundary_check.h"
 #include "remesh/bounded.h"

@@ -2,7 +2,7 @@
 /// The tetrahedralisation of a region bounded by given triangles, keeping every boundary
 /// triangle exactly (Gmsh 4.8 C++ API: discrete surfaces, a volume with holes), and the
 /// checks that a result conforms to its boundary. Units: mm.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <string>
 #include <utility>

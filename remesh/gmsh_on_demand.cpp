@@ -6,7 +6,7 @@
 // differs from these definitions fails to link, and a library without a symbol throws.
 // Without Gmsh (ECGTWIN_WITH_GMSH=OFF) nothing here is built: remesh/fill.cpp refuses first.
 #ifdef ECGTWIN_WITH_GMSH
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <dlfcn.h>
 #include <gmsh.h>

@@ -2,7 +2,7 @@
 
 #include "geometry/axes.h"
 #include "geometry/boundary.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/mesh_quality.h"
 #include "geometry/submesh.h"
 

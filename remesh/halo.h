@@ -6,7 +6,7 @@
 /// thin notches (remesh/carve.h). The halo may thus leave the torso where the ball does:
 /// its boundary is then the kept tissues' inner surface (docs/remesh.md). Units: mm, deg.
 #include "geometry/clearance.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/tag_table.h"
 #include "remesh/carve.h"
 

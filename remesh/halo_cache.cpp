@@ -1,8 +1,8 @@
 // Binary copies of a halo folder's meshes (remesh/halo_cache.h).
 #include "remesh/halo_cache.h"
 
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
 
 #include <cerrno>
 #include <cstdio>

@@ -5,8 +5,8 @@
 /// The copy is made from the VTU file as read back (read_mesh), so that a mesh read from
 /// either is the same bit for bit, and it records the VTU file's size: a copy whose VTU no
 /// longer has that size is not used (halo_io.cpp).
-#include "geometry/huge_pages.h" // advise_huge_pages, used with these arrays
-#include "geometry/mesh.h"
+#include "core/huge_pages.h" // advise_huge_pages, used with these arrays
+#include "core/mesh.h"
 
 #include <cstddef>
 #include <cstdint>

@@ -1,10 +1,10 @@
 // halo.json and the files of a halo directory (docs/remesh.md).
 #include "remesh/halo.h"
 
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
-#include "geometry/json_file.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
+#include "core/json_file.h"
 #include "geometry/submesh.h"
 #include "remesh/halo_cache.h"
 

@@ -1,7 +1,7 @@
 #include "remesh/improve.h"
 
 #include "geometry/boundary.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "remesh/bounded.h"
 
 #include <CGAL/AABB_traits.h>

@@ -1,7 +1,7 @@
 #include "remesh/morph.h"
 
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
 #include "geometry/mesh_quality.h"
 
 #include <Eigen/Dense>

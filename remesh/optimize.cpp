@@ -2,7 +2,7 @@
 // target, worst first (remesh/optimize.h).
 #include "remesh/optimize.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/mesh_quality.h"
 #include "remesh/optimize_mesh.h"
 

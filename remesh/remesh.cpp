@@ -3,8 +3,8 @@
 #include "remesh/halo_cache.h"
 
 #include "geometry/clearance.h"
-#include "geometry/huge_pages.h"
-#include "geometry/errors.h"
+#include "core/huge_pages.h"
+#include "core/errors.h"
 
 #include <chrono>
 #include <memory>

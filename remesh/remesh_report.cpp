@@ -1,8 +1,8 @@
 // quality.json of `ecgtwin remesh`, and the reference entry of halo.json (docs/remesh.md).
 #include "remesh/remesh.h"
 
-#include "geometry/atomic_file.h"
-#include "geometry/json_file.h"
+#include "core/atomic_file.h"
+#include "core/json_file.h"
 
 #include <filesystem>
 

@@ -1,6 +1,6 @@
 # The ECG type shared by forward/ (which computes ECGs) and analysis/ (which reads and
-# compares them): the lead names and their canonical spelling. geometry is PUBLIC, as for
-# every library: its typed errors (geometry/errors.h) are what callers catch.
+# compares them): the lead names and their canonical spelling. core is PUBLIC, as for
+# every library: its typed errors (core/errors.h) are what callers catch.
 ecgtwin_library(signal
   SOURCES ecg.cpp
-  PUBLIC ecgtwin::geometry Eigen3::Eigen)
+  PUBLIC ecgtwin::core Eigen3::Eigen)

@@ -1,6 +1,6 @@
 #include "signal/ecg.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <cctype>
 

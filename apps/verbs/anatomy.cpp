@@ -2,7 +2,7 @@
 #include "anatomy/generate_anatomy.h"
 #include "cohort/cohort.h"
 #include "common.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <algorithm>
 #include <chrono>

@@ -1,8 +1,8 @@
 // ecgtwin axes: the cardiac eigenaxes and torso axes of a model or heart submesh.
 #include "common.h"
-#include "geometry/atomic_file.h"
+#include "core/atomic_file.h"
 #include "geometry/axes.h"
-#include "geometry/io/read_mesh.h"
+#include "io/read_mesh.h"
 
 #include <cstdio>
 #include <iostream>

@@ -4,9 +4,9 @@
 #include "analysis/beats_io.h"
 #include "analysis/ecg_csv.h"
 #include "common.h"
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/parse_number.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "core/parse_number.h"
 
 #include <iostream>
 #include <map>

@@ -3,7 +3,7 @@
 #include "common.h"
 #include "forward/bspm.h"
 #include "forward/ecg_simulation.h"
-#include "geometry/io/read_mesh.h"
+#include "io/read_mesh.h"
 
 namespace ecgtwin::cli {
 

@@ -4,9 +4,9 @@
 #include "analysis/ecg_csv.h"
 #include "common.h"
 #include "forward/calibration.h"
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 
 #include <cstdio>
 #include <sstream>

@@ -3,9 +3,9 @@
 #include "common.h"
 #include "cohort_makefile.h"
 #include "cohort/cohort.h"
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 
 #include <cmath>
 #include <cstdio>

@@ -3,8 +3,8 @@
 // See docs/analysis.md.
 #include "analysis/compare.h"
 #include "common.h"
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
 
 #include <iostream>
 #include <sstream>

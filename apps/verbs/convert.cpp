@@ -1,6 +1,6 @@
 // ecgtwin convert: any volume mesh format to any other, any surface format to any other.
 #include "common.h"
-#include "geometry/io/read_mesh.h"
+#include "io/read_mesh.h"
 
 #include <iostream>
 #include <nlohmann/json.hpp>

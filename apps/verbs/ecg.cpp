@@ -2,8 +2,8 @@
 #include "analysis/ecg_csv.h"
 #include "common.h"
 #include "forward/ecg_simulation.h"
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
 
 #include <cmath>
 #include <tbb/info.h>

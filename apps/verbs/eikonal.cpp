@@ -3,8 +3,8 @@
 #include "common.h"
 #include "forward/eikonal_activation.h"
 #include "forward/eikonal_breakthrough.h"
-#include "geometry/io/dat.h"
-#include "geometry/io/read_mesh.h"
+#include "io/dat.h"
+#include "io/read_mesh.h"
 
 #include <nlohmann/json.hpp>
 

@@ -3,8 +3,8 @@
 #include "common.h"
 #include "coords/electrode_sets.h"
 #include "coords/utc_io.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 
 namespace ecgtwin::cli {
 

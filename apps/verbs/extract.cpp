@@ -1,8 +1,8 @@
 // ecgtwin extract: the submesh of a tag set, with meshtool-style index maps to the parent.
 #include "common.h"
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 #include "geometry/submesh.h"
 
 #include <iostream>

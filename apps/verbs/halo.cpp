@@ -2,9 +2,9 @@
 // (the cells outside the halo, unchanged), the heart, the halo boundary and halo.json
 // (docs/remesh.md).
 #include "common.h"
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 #include "remesh/halo.h"
 #include "remesh/remesh.h"
 

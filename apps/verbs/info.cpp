@@ -1,7 +1,7 @@
 // ecgtwin info: counts, bounding box, tags, quality and every defect of a mesh or surface.
 #include "common.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 #include "geometry/mesh_report.h"
 #include "geometry/tag_table.h"
 

@@ -1,9 +1,9 @@
 // ecgtwin leadfield: lead weights of a model (one factorisation for all electrodes).
 #include "common.h"
 #include "forward/lead_weights.h"
-#include "geometry/io/read_mesh.h"
+#include "io/read_mesh.h"
 
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <algorithm>
 

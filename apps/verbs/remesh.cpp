@@ -1,10 +1,10 @@
 // ecgtwin remesh: builds the halo between the fixed halo boundary of a halo folder and a moved
 // heart, and writes the assembled model and a quality report (docs/remesh.md).
 #include "common.h"
-#include "geometry/atomic_file.h"
-#include "geometry/parse_number.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/atomic_file.h"
+#include "core/parse_number.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 #include "remesh/remesh.h"
 
 #include <tbb/parallel_invoke.h>

@@ -3,10 +3,10 @@
 #include "common.h"
 #include "forward/ecg_simulation.h"
 #include "forward/sources.h"
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/io/dat.h"
-#include "geometry/io/read_mesh.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "io/dat.h"
+#include "io/read_mesh.h"
 
 #include <sstream>
 

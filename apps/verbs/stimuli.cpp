@@ -2,7 +2,7 @@
 // (the stimuli of the heart that `ecgtwin halo` cuts out, for `eikonal` on that heart).
 #include "common.h"
 #include "forward/stimuli_submesh.h"
-#include "geometry/atomic_file.h"
+#include "core/atomic_file.h"
 #include "geometry/submesh.h"
 
 namespace ecgtwin::cli {

@@ -1,10 +1,10 @@
 // ecgtwin surface: the boundary surface of a tag set, or the interface between two sets,
 // with the parent point ids ("parent_id" point data and a meshtool-style .nod map).
 #include "common.h"
-#include "geometry/atomic_file.h"
+#include "core/atomic_file.h"
 #include "geometry/boundary.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 #include "geometry/submesh.h"
 
 namespace ecgtwin::cli {

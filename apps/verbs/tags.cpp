@@ -2,7 +2,7 @@
 #include "common.h"
 #include "geometry/tag_table.h"
 
-#include "geometry/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <iostream>
 #include <nlohmann/json.hpp>

@@ -1,11 +1,11 @@
 // ecgtwin transform: moves a heart (translate along torso axes, rotate about cardiac axes,
 // scale about the centre of mass) after checking its clearance; writes transform.json.
 #include "common.h"
-#include "geometry/atomic_file.h"
+#include "core/atomic_file.h"
 #include "geometry/axes.h"
 #include "geometry/clearance.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 #include "geometry/transform.h"
 
 #include <cmath>

@@ -3,7 +3,7 @@
 #include "coords/skin.h"
 #include "coords/utc.h"
 #include "coords/utc_io.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 namespace ecgtwin::cli {
 

@@ -10,6 +10,6 @@ target_link_libraries(eikonal_fronts PRIVATE ecgtwin::forward nlohmann_json::nlo
 add_executable(eikonal_layers eikonal_layers.cpp)
 target_link_libraries(eikonal_layers PRIVATE ecgtwin::forward nlohmann_json::nlohmann_json TBB::tbb)
 add_executable(eikonal_heart eikonal_heart.cpp)
-target_link_libraries(eikonal_heart PRIVATE ecgtwin::forward ecgtwin::geometry nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(eikonal_heart PRIVATE ecgtwin::forward ecgtwin::core ecgtwin::io ecgtwin::geometry nlohmann_json::nlohmann_json TBB::tbb)
 add_executable(eikonal_fermat eikonal_fermat.cpp)
 target_link_libraries(eikonal_fermat PRIVATE ecgtwin::forward nlohmann_json::nlohmann_json TBB::tbb)

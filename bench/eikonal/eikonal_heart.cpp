@@ -7,7 +7,7 @@
 //   eikonal_heart HEART.vtu STIMULI.json [--scheme factored|plain] [--threads K] [--repeat N]
 //                 [--window-scale S] [--meeting-rings R] [--meeting-margin M]   (EikonalOptions; defaults as the CLI)
 #include "forward/eikonal_activation.h"
-#include "geometry/io/read_mesh.h"
+#include "io/read_mesh.h"
 
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>

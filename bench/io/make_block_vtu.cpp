@@ -1,6 +1,6 @@
 // bench_io_make_block N OUT.vtu [--zlib]: writes an N×N×N Kuhn block (6·N³ tets) with
 // tags, fibres and one point array, for the I/O benchmark (N = 96 gives 5.3M tets).
-#include "geometry/io/read_mesh.h"
+#include "io/read_mesh.h"
 #include "geometry/make_block.h"
 
 #include <cstdlib>

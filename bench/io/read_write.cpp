@@ -1,6 +1,6 @@
 // bench_io_read_write IN OUT [--zlib] [--repeat K]: times read_mesh(IN) and
 // write_mesh(OUT) (best of K), prints {"read_s": ..., "write_s": ..., "tets": ...}.
-#include "geometry/io/read_mesh.h"
+#include "io/read_mesh.h"
 
 #include <chrono>
 #include <cstdlib>

@@ -11,7 +11,7 @@
 #include "forward/conductivity.h"
 #include "forward/lead_weights.h"
 #include "forward/leadfield.h"
-#include "geometry/io/read_mesh.h"
+#include "io/read_mesh.h"
 #include "geometry/make_block.h"
 
 #include <nlohmann/json.hpp>

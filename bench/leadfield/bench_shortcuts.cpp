@@ -10,7 +10,7 @@
 //                        [removals=lungs,fat; a+b removes both at once] [full=cholmod]
 #include "../../tests/leadfield/shortcut_study.h"
 #include "forward/lead_weights.h"
-#include "geometry/io/read_mesh.h"
+#include "io/read_mesh.h"
 
 #include <nlohmann/json.hpp>
 #include <sys/resource.h>

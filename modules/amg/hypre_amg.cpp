@@ -38,7 +38,7 @@ struct Solver {
 
 // hypre is built on MPI. One process needs no mpirun: MPI_Init starts a singleton (the
 // Open MPI defaults that keep it to the self transport and quiet are set at process
-// start-up, geometry/process.h).
+// start-up, core/process.h).
 const char* start_mpi() {
   int initialised = 0, finalised = 0;
   MPI_Initialized(&initialised);

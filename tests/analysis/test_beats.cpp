@@ -3,7 +3,7 @@
 // exact sample; flat and saturated leads excluded with a warning naming them; no beat ->
 // AlgorithmError; variability of identical beats is zero.
 #include "analysis/beats.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "synthetic.h"
 
 #include <gtest/gtest.h>

@@ -4,7 +4,7 @@
 // undelayed; sosfilt_zi is the steady state of a step.
 #include "analysis/ecg_filter.h"
 #include "analysis/sos_filter.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // three non-zero samples: R 1.0 mV at 50 ms, S -0.5 at 70 ms, T 0.4 at 250 ms (lead I) and
 // the negated signal (lead II); variant 1 has R 1.2, S -0.4, T 0.2; variant 2 is 2x ref.
 #include "analysis/compare.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <gtest/gtest.h>
 

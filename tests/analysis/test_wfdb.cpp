@@ -3,7 +3,7 @@
 // bad-input cases: checksum, first value, sample count, unknown format, MAT header.
 #include "analysis/ecg_csv.h"
 #include "analysis/wfdb.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <gtest/gtest.h>
 

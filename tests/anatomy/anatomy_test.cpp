@@ -3,7 +3,7 @@
 #include "anatomy/generate_anatomy.h"
 #include "anatomy/mesh_statistics.h"
 #include "anatomy/transmural.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <gtest/gtest.h>
 #include <cmath>

@@ -3,7 +3,7 @@
 // re-tags the tets around them and every submesh is then valid; with nothing re-taggable
 // the check refuses, naming the submesh, the defect and where.
 #include "anatomy/tissue_repair.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/make_block.h"
 #include "geometry/mesh_defects.h"
 #include "geometry/submesh.h"

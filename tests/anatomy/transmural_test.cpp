@@ -3,7 +3,7 @@
 // at x = L (P1 reproduces linear functions exactly), and the analytic helix angle.
 #include "anatomy/fibres.h"
 #include "anatomy/transmural.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/make_block.h"
 
 #include <gtest/gtest.h>

@@ -3,7 +3,7 @@
 file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
 # The cohort tests also check the CLI's Makefile writer (apps/cohort_makefile.cpp).
 ecgtwin_add_gtest(test_axes SOURCES ${sources} "${PROJECT_SOURCE_DIR}/apps/cohort_makefile.cpp"
-  LIBS ecgtwin::geometry ecgtwin::cohort)
+  LIBS ecgtwin::core ecgtwin::io ecgtwin::geometry ecgtwin::cohort)
 target_include_directories(test_axes PRIVATE "${PROJECT_SOURCE_DIR}")
 # The long axis of geo1 and shapes made from it (needs anatomy's surface queries; skips
 # without the shared geo1 surface).

@@ -4,9 +4,9 @@
 // stair-step discretisation error, 3%).
 #include "heart_fixture.h"
 
-#include "geometry/atomic_file.h"
+#include "core/atomic_file.h"
 #include "geometry/axes.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <gtest/gtest.h>
 

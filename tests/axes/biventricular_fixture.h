@@ -6,7 +6,7 @@
 // sampled on a Kuhn block in the model frame (so the base cut is stair-stepped, as on a
 // real mesh), optionally surrounded by torso tissue (tag 12).
 #include "geometry/make_block.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/submesh.h"
 #include "sampled_heart.h"
 

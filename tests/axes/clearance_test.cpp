@@ -3,7 +3,7 @@
 // (4 mm), to a lung slab x ∈ [0,2] it is 2 mm, and 0 once the heart crosses a surface.
 #include "geometry/boundary.h"
 #include "geometry/clearance.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/make_block.h"
 #include "geometry/transform.h"
 

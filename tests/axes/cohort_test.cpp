@@ -6,7 +6,7 @@
 #include "apps/cohort_makefile.h"
 #include "cohort/cohort.h"
 #include "cohort/sobol.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <gtest/gtest.h>
 #include <set>

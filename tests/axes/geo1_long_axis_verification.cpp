@@ -16,7 +16,7 @@
 
 #include "anatomy/heart_surface.h"
 #include "geometry/axes.h"
-#include "geometry/io/read_mesh.h"
+#include "io/read_mesh.h"
 #include "geometry/tag_table.h"
 
 #include <Eigen/Eigenvalues>

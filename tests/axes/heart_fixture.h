@@ -2,7 +2,7 @@
 // Analytic test meshes for the axes tests: a tetrahedralised ellipsoid "heart" with LV and
 // RV blood balls, and a box-in-box model for clearance.
 #include "geometry/make_block.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <cmath>
 #include <vector>

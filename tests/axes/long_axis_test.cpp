@@ -4,9 +4,9 @@
 // long (whose first principal axis is its broad axis), and the RL check passes.
 #include "biventricular_fixture.h"
 
-#include "geometry/atomic_file.h"
+#include "core/atomic_file.h"
 #include "geometry/axes.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 // boundaries are stair-stepped at the cell size in whatever direction the shape lies, as
 // on a real mesh in a random frame.
 #include "geometry/make_block.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/submesh.h"
 
 #include <cmath>

@@ -4,8 +4,8 @@
 #include "heart_fixture.h"
 
 #include "geometry/axes.h"
-#include "geometry/errors.h"
-#include "geometry/json_file.h"
+#include "core/errors.h"
+#include "core/json_file.h"
 #include "geometry/transform.h"
 
 #include <fstream>

@@ -2,7 +2,7 @@
 // the source model (ap.json lvrv_ms).
 #include "forward/ap_template.h"
 #include "forward/ventricle_coordinate.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/tag_table.h"
 
 #include <gtest/gtest.h>

@@ -3,7 +3,7 @@
 // their transmural breakthroughs on the top face lie within the radius of an earlier
 // site and are not separate sites. Blood-facing faces are not epicardium.
 #include "forward/eikonal_breakthrough.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/make_block.h"
 
 #include <gtest/gtest.h>

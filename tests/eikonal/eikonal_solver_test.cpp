@@ -3,7 +3,7 @@
 // unreached regions, bad stimuli, missing fibres.
 #include "forward/eikonal_activation.h"
 #include "forward/eikonal_verification.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/make_block.h"
 
 #include <gtest/gtest.h>

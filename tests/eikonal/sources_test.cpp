@@ -2,8 +2,8 @@
 // with its transmural and apico-basal gradients, refusal of non-positive APDs and of bad
 // ap.json (unknown keys and units included), and the .igb layout.
 #include "forward/sources.h"
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
 
 #include <gtest/gtest.h>
 

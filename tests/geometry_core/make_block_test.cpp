@@ -1,5 +1,5 @@
 #include "geometry/make_block.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
-// The one strict number rule (geometry/parse_number.h): the whole string, or nothing.
-#include "geometry/parse_number.h"
+// The one strict number rule (core/parse_number.h): the whole string, or nothing.
+#include "core/parse_number.h"
 
 #include <gtest/gtest.h>
 

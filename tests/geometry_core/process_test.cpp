@@ -1,5 +1,5 @@
-// geometry/process.h: the process-wide settings every ecgtwin program starts with.
-#include "geometry/process.h"
+// core/process.h: the process-wide settings every ecgtwin program starts with.
+#include "core/process.h"
 
 #include <cstdio>
 #include <cstdlib>

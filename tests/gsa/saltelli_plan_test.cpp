@@ -2,7 +2,7 @@
 // estimators rely on (A_B^i equals A except coordinate i, which is B's), the nesting of
 // a plan of N rows in one of 2N rows, and the redrawing of rows refused by the clearance.
 #include "cohort/cohort.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <gtest/gtest.h>
 

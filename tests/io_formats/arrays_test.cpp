@@ -1,10 +1,10 @@
 // The array formats of geometry/io: .igb, .npy and .dat. Round trips on generated arrays
 // of random sizes (a fixed seed), every refusal naming the file, and the strict number
-// rule of their text parts (geometry/parse_number.h).
-#include "geometry/errors.h"
-#include "geometry/io/dat.h"
-#include "geometry/io/igb.h"
-#include "geometry/io/npy.h"
+// rule of their text parts (core/parse_number.h).
+#include "core/errors.h"
+#include "io/dat.h"
+#include "io/igb.h"
+#include "io/npy.h"
 
 #include <gtest/gtest.h>
 

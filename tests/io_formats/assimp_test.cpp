@@ -1,7 +1,7 @@
 // STL (ASCII/binary), OBJ, PLY (ASCII/binary), OFF through assimp: round trips (vertices in
 // first-use order, float32 coordinates: what these formats and assimp keep) and refusals.
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 #include "test_meshes.h"
 
 using namespace ecgtwin;

@@ -1,9 +1,9 @@
 // Gmsh MSH 4.1 (ASCII, binary, both endiannesses, sparse unsorted node tags, physical
 // tags) and MEDIT .mesh round trips and reading quirks.
-#include "geometry/errors.h"
-#include "geometry/io/formats.h"
-#include "geometry/io/formats_binary.h"
-#include "geometry/io/read_mesh.h"
+#include "core/errors.h"
+#include "io/formats.h"
+#include "io/formats_binary.h"
+#include "io/read_mesh.h"
 #include "test_meshes.h"
 
 #include <cstring>

@@ -3,8 +3,8 @@
 //   io_formats_tool convert IN OUT [--ascii]     volume mesh
 //   io_formats_tool dump IN OUT.txt              V, then T and tag, as text (%.17g)
 // Exit codes as the CLI: 3 on I/O or format errors, 2 on usage errors.
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 
 #include <cstdio>
 #include <iostream>

@@ -1,10 +1,10 @@
 // openCARP text and binary sets, .lon variants, µm<->mm through read_mesh/write_mesh, .vtx,
 // .pts point lists.
-#include "geometry/errors.h"
-#include "geometry/io/formats.h"
-#include "geometry/io/read_mesh.h"
-#include "geometry/io/pts.h"
-#include "geometry/io/vtx.h"
+#include "core/errors.h"
+#include "io/formats.h"
+#include "io/read_mesh.h"
+#include "io/pts.h"
+#include "io/vtx.h"
 #include "test_meshes.h"
 
 using namespace ecgtwin;

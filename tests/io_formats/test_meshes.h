@@ -1,7 +1,7 @@
 #pragma once
 // Test meshes and comparisons shared by the io_formats tests.
 #include "geometry/make_block.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <gtest/gtest.h>
 

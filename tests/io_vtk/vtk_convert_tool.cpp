@@ -1,9 +1,9 @@
 // io_vtk_convert IN OUT [--ascii] [--zlib]: read_mesh/read_surface then write_mesh/
 // write_surface with the chosen WriteOptions (surfaces when IN is .vtp or ends in
 // .surface.vtk). Test helper for external_clients.py; errors -> one line, exit 3.
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 
 #include <cstring>
 #include <iostream>

@@ -1,8 +1,8 @@
 // The malformed VTK corpus (tests/malformed/{vtu,vtp,vtk}/): every file must be refused
 // with an IoError/FormatError whose message is one line naming the file, and no crash.
 // (tests/malformed/CMakeLists.txt runs the same files through `ecgtwin convert`.)
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 
 #include <gtest/gtest.h>
 

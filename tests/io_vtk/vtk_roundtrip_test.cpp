@@ -1,8 +1,8 @@
 // Round trips through every VTK variant we write (VTU/VTP binary, zlib, ASCII; legacy
 // VTK binary and ASCII): every array must come back bit-identical.
-#include "geometry/io/read_mesh.h"
+#include "io/read_mesh.h"
 #include "geometry/make_block.h"
-#include "geometry/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <gtest/gtest.h>
 

@@ -13,7 +13,7 @@ import pathlib
 import re
 import sys
 
-FOLDERS = ["geometry", "signal", "cohort", "analysis", "anatomy", "remesh", "coords", "forward", "apps", "modules"]
+FOLDERS = ["core", "io", "geometry", "signal", "cohort", "analysis", "anatomy", "remesh", "coords", "forward", "apps", "modules"]
 NUMBER = re.compile(r"\b(std::)?(stod|stof|stold|stoi|stol|stoll|stoul|stoull|strtod|strtof|strtol|strtoll|"
                     r"strtoul|strtoull|from_chars|atof|atoi|atol|sscanf)\s*\(")
 JSON = re.compile(r"json::parse\s*\(|json::accept\s*\(", re.IGNORECASE)  # Json::parse in templates too

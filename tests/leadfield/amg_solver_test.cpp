@@ -7,7 +7,7 @@
 #include "forward/lead_weights.h"
 #include "forward/leadfield.h"
 #include "forward/linear_solver.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/make_block.h"
 #include "sphere_dipole.h"
 #include "sphere_fixture.h"

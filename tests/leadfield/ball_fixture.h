@@ -4,7 +4,7 @@
 /// lungs_above_z is finite, lungs (tag 7) above that height (mm). Shared by the lead-field
 /// tests.
 #include "geometry/make_block.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <limits>
 

@@ -4,7 +4,7 @@
 #include "forward/bspm.h"
 #include "forward/ecg_simulation.h"
 #include "forward/linear_solver.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/make_block.h"
 #include "ball_fixture.h"
 

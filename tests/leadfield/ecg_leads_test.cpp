@@ -2,7 +2,7 @@
 // W·V_m product against a direct loop.
 #include "forward/ecg_leads.h"
 #include "forward/ecg_simulation.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 #include "forward/lead_weights.h"
 #include "forward/leadfield.h"
 #include "forward/linear_solver.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/boundary.h"
 #include "geometry/make_block.h"
 #include "ball_fixture.h"

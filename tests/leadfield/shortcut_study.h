@@ -12,7 +12,7 @@
 #include "forward/leadfield.h"
 #include "forward/linear_solver.h"
 #include "forward/stiffness.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "geometry/tag_table.h"
 
 #include <algorithm>

@@ -4,7 +4,7 @@
 #include "forward/conductivity.h"
 #include "forward/leadfield.h"
 #include "forward/linear_solver.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "ball_fixture.h"
 
 #include <gtest/gtest.h>

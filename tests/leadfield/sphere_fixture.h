@@ -4,7 +4,7 @@
 // the nodes on the surface of a ball of radius R centred at the origin, and a constant
 // isotropic conductivity.
 #include "forward/stiffness.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 #include "sphere_dipole.h"
 
 #include <cmath>

@@ -2,7 +2,7 @@
 // (the assembly it replaced), bit for bit, on generated meshes: random sizes, jittered
 // points, tets in random order, random SPD tensors, tissues with zero tensors.
 #include "forward/stiffness.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/make_block.h"
 
 #include <gtest/gtest.h>

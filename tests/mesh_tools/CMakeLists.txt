@@ -1,11 +1,11 @@
 # Mesh tools: quality, validation, submeshes, boundaries (unit tests) and the verbs
 # info / convert / extract / surface (CLI tests on meshes written at test time).
 file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
-ecgtwin_add_gtest(test_mesh_tools SOURCES ${sources} LIBS ecgtwin::geometry TBB::tbb)
+ecgtwin_add_gtest(test_mesh_tools SOURCES ${sources} LIBS ecgtwin::core ecgtwin::io ecgtwin::geometry TBB::tbb)
 
 # The fixture: block.vtu, inverted.vtu, block_surface.vtp in data/ (see make_test_meshes.cpp).
 add_executable(mesh_tools_make_test_meshes make_test_meshes.cpp)
-target_link_libraries(mesh_tools_make_test_meshes PRIVATE ecgtwin::geometry)
+target_link_libraries(mesh_tools_make_test_meshes PRIVATE ecgtwin::core ecgtwin::io ecgtwin::geometry)
 set(data "${CMAKE_CURRENT_BINARY_DIR}/data")
 file(MAKE_DIRECTORY "${data}")
 add_test(NAME mesh_tools_make_data COMMAND mesh_tools_make_test_meshes "${data}")

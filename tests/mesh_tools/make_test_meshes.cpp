@@ -4,7 +4,7 @@
 //   inverted.vtu       block.vtu with tet 17 flipped (one inverted tet)
 //   block_surface.vtp  the closed outward boundary of block.vtu
 #include "geometry/boundary.h"
-#include "geometry/io/read_mesh.h"
+#include "io/read_mesh.h"
 #include "geometry/make_block.h"
 
 #include <iostream>

@@ -1,6 +1,6 @@
 // mesh_report / surface_report / resolve_tags on the block mesh.
 #include "geometry/boundary.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/make_block.h"
 #include "geometry/mesh_report.h"
 #include "geometry/submesh.h"

@@ -3,7 +3,7 @@
 // encloses the box volume; the interface of the two x-halves is the mid plane x = 5 with
 // 2·ny·nz triangles whose normals point +x.
 #include "geometry/boundary.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "geometry/make_block.h"
 #include "geometry/submesh.h"
 

@@ -3,7 +3,7 @@
 // a stair-stepped "heart" (cells whose centroid is within 40 mm of the centre: myocardium 1,
 // within 20 mm of (-8, 0, 0): lv_blood 2), fibres on heart cells, a point and a cell array.
 #include "geometry/make_block.h"
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 namespace ecgtwin::test {
 

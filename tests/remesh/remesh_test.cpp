@@ -1,9 +1,9 @@
 // Remesh library tests: the bounded runner, the carve cleaning, the Gmsh fill and the
 // whole halo + remesh chain on a synthetic heart-in-box model (exact conformity by ids).
-#include "geometry/atomic_file.h"
+#include "core/atomic_file.h"
 #include "geometry/boundary.h"
-#include "geometry/errors.h"
-#include "geometry/io/read_mesh.h"
+#include "core/errors.h"
+#include "io/read_mesh.h"
 #include "geometry/mesh_quality.h"
 #include "model_fixture.h"
 #include "remesh/boundary_check.h"

@@ -1,9 +1,9 @@
 // The main() of every GoogleTest executable: the process-wide settings first
-// (geometry/process.h), as in the ecgtwin binary, so that tests see what users get.
+// (core/process.h), as in the ecgtwin binary, so that tests see what users get.
 // A test that cannot run in this build (e.g. it needs Gmsh and the build has none) gets
 // ECGTWIN_SKIP_REASON from ctest (cmake/EcgtwinTesting.cmake): it prints the reason and
 // exits 77, which ctest reports as skipped.
-#include "geometry/process.h"
+#include "core/process.h"
 
 #include <cstdlib>
 #include <gtest/gtest.h>

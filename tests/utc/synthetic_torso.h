@@ -3,7 +3,7 @@
 // points stacked along SI, optionally dented (non-convex), with slanted open rims,
 // capped, tilted and shifted. Ring point j sits at angle θ_j = 2πj/seg from anterior
 // towards the subject's left; the surface is mirror-symmetric left/right.
-#include "geometry/mesh.h"
+#include "core/mesh.h"
 
 #include <cmath>
 #include <vector>

@@ -3,9 +3,9 @@
 // scan, the standard layout, the study's perturbations, the grid and bad input.
 #include "coords/electrode_sets.h"
 #include "coords/utc_io.h"
-#include "geometry/atomic_file.h"
-#include "geometry/errors.h"
-#include "geometry/json_file.h"
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "core/json_file.h"
 #include "synthetic_torso.h"
 
 #include <algorithm>

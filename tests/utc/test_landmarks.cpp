@@ -3,8 +3,8 @@
 // meshes/tiny_landmarks.json. Skipped while the sample anatomy is absent.
 #include "coords/electrodes.h"
 #include "coords/skin.h"
-#include "geometry/atomic_file.h"
-#include "geometry/io/read_mesh.h"
+#include "core/atomic_file.h"
+#include "io/read_mesh.h"
 
 #include <filesystem>
 #include <gtest/gtest.h>

@@ -7,7 +7,7 @@
 #include "coords/skin.h"
 #include "geometry/make_block.h"
 #include "coords/utc.h"
-#include "geometry/errors.h"
+#include "core/errors.h"
 #include "synthetic_torso.h"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // Uses two installed ecgtwin libraries: writes a block mesh, reads it back, and prints its
 // tet count, volume and the number of standard leads (checked by install_check.py).
 #include "analysis/ecg.h"
-#include "geometry/io/read_mesh.h"
+#include "io/read_mesh.h"
 #include "geometry/make_block.h"
 #include "geometry/mesh_quality.h"
 

@@ -1,6 +1,6 @@
 #pragma once
 /// Parsing of Gmsh MSH 4.1 files (ASCII and binary, either endianness) into raw blocks;
-/// gmsh.cpp turns them into meshes. Internal to geometry/io.
+/// gmsh.cpp turns them into meshes. Internal to io/.
 #include "core/mesh.h"
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// The array formats of geometry/io: .igb, .npy and .dat. Round trips on generated arrays
+// The array formats of io/: .igb, .npy and .dat. Round trips on generated arrays
 // of random sizes (a fixed seed), every refusal naming the file, and the strict number
 // rule of their text parts (core/parse_number.h).
 #include "core/errors.h"

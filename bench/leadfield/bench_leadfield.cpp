@@ -15,7 +15,6 @@
 #include "geometry/mesh_hash.h"
 
 #include <nlohmann/json.hpp>
-#include <sys/resource.h>
 #include <tbb/global_control.h>
 
 #include <chrono>
@@ -24,20 +23,14 @@
 #include <numeric>
 #include <set>
 
+#include "process_usage.h"
+
 using namespace ecgtwin;
+using bench::cpu;
+using bench::peak_gib;
 
 namespace {
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-double cpu() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-double peak_gib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_maxrss) / (1024.0 * 1024.0);
-}
 } // namespace
 
 int main(int argc, char** argv) {

@@ -15,7 +15,6 @@
 #include "geometry/make_block.h"
 
 #include <nlohmann/json.hpp>
-#include <sys/resource.h>
 #include <tbb/global_control.h>
 
 #include <algorithm>
@@ -23,22 +22,14 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "process_usage.h"
+
 using namespace ecgtwin;
+using bench::cpu;
+using bench::peak_gib;
 using json = nlohmann::json;
 
 namespace {
-
-double cpu() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-double peak_gib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_maxrss) / (1024.0 * 1024.0);
-}
 
 /// The bench_leadfield block with the outer cells first: heart cube (tag 1), halo
 /// shell (torso), outer (torso and two lung slabs), so that cells [0, outer) are the outer part.

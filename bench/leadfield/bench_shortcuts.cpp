@@ -13,13 +13,15 @@
 #include "io/read_mesh.h"
 
 #include <nlohmann/json.hpp>
-#include <sys/resource.h>
 
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
 
+#include "process_usage.h"
+
 using namespace ecgtwin;
+using bench::peak_gib;
 using namespace ecgtwin::test;
 using json = nlohmann::json;
 
@@ -31,12 +33,6 @@ std::vector<std::string> split(const std::string& s) {
   for (std::string item; std::getline(in, item, ',');)
     if (!item.empty()) out.push_back(item);
   return out;
-}
-
-double peak_gib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_maxrss) / (1024.0 * 1024.0);
 }
 
 /// The model node of each electrode, as `ecgtwin leadfield` places them.

@@ -3,7 +3,7 @@
 ecgtwin_library(forward
   SOURCES
    ap_template.cpp bspm.cpp calibration.cpp calibration_delineation.cpp conductivity.cpp
-   cv_table.cpp ecg_leads.cpp ecg_simulation.cpp eikonal.cpp eikonal_activation.cpp
+   cv_table.cpp ecg_leads.cpp ecg_simulation.cpp eikonal.cpp eikonal_activation.cpp eikonal_numbering.cpp
    eikonal_breakthrough.cpp eikonal_solver.cpp eikonal_stimuli.cpp
    eikonal_verification.cpp lead_weights.cpp leadfield.cpp linear_solver.cpp sources.cpp
    stiffness.cpp stimuli_submesh.cpp ventricle_coordinate.cpp

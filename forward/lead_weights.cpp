@@ -188,18 +188,6 @@ std::vector<long> place_electrode_nodes(const TetMesh& model, const std::vector<
   return lw.electrode_nodes;
 }
 
-namespace {
-
-/// Index of the reference electrode of a set (the first if none is named).
-size_t reference_index(const LeadWeights& lw, const std::string& name, size_t set, size_t sets) {
-  if (name.empty()) return 0;
-  const size_t ref = size_t(std::find(lw.electrodes.begin(), lw.electrodes.end(), name) - lw.electrodes.begin());
-  if (ref == lw.electrodes.size())
-    throw UsageError("reference electrode '" + name + "' is not in the set" +
-                     (sets > 1 ? " " + std::to_string(set) : std::string()));
-  return ref;
-}
-
 std::vector<int> heart_nodes_of(const TetMesh& model, const TagTable& tags) {
   const std::vector<int> muscle = tags.of(std::vector<std::string>{"myocardium", "endocardium"});
   std::vector<char> is_heart(size_t(model.V.rows()), 0);
@@ -211,6 +199,18 @@ std::vector<int> heart_nodes_of(const TetMesh& model, const TagTable& tags) {
     if (is_heart[size_t(i)]) heart.push_back(int(i));
   if (heart.empty()) throw AlgorithmError("the model has no myocardium or endocardium tets");
   return heart;
+}
+
+namespace {
+
+/// Index of the reference electrode of a set (the first if none is named).
+size_t reference_index(const LeadWeights& lw, const std::string& name, size_t set, size_t sets) {
+  if (name.empty()) return 0;
+  const size_t ref = size_t(std::find(lw.electrodes.begin(), lw.electrodes.end(), name) - lw.electrodes.begin());
+  if (ref == lw.electrodes.size())
+    throw UsageError("reference electrode '" + name + "' is not in the set" +
+                     (sets > 1 ? " " + std::to_string(set) : std::string()));
+  return ref;
 }
 
 /// The distinct electrode nodes of a set, in order of first appearance (the columns its

@@ -47,6 +47,10 @@ struct LeadWeights {
 std::vector<long> place_electrode_nodes(const TetMesh& model, const std::vector<ElectrodeSite>& sites,
                                         const LeadFieldOptions& options);
 
+/// The nodes of the heart-muscle tets (myocardium, endocardium) of `model`, sorted: the
+/// nodes whose transmembrane sources W maps. Throws AlgorithmError when there are none.
+std::vector<int> heart_nodes_of(const TetMesh& model, const TagTable& tags);
+
 /// Assembles the bulk (σ_i + σ_e in the heart) and intracellular stiffness of `model`,
 /// factorises (or sets up AMG) once, solves one lead field per electrode and forms W. Throws
 /// AlgorithmError naming an electrode that is off the model or a tissue without a

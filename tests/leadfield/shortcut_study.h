@@ -9,6 +9,7 @@
 /// lead against the grounded reference electrode) for a synthetic activation, relative
 /// L2 over time against the CHOLMOD solve of the same system.
 #include "forward/conductivity.h"
+#include "forward/lead_weights.h"
 #include "forward/leadfield.h"
 #include "forward/linear_solver.h"
 #include "forward/stiffness.h"
@@ -33,18 +34,8 @@ inline Stiffness stiffness_of(const TetMesh& m, const TagTable& tags, const forw
           forward::assemble_stiffness(m.V, m.T, conductivity_tensors(m, tags, c, forward::HeartPart::intra))};
 }
 
-/// Nodes of the heart-muscle tets (myocardium, endocardium), sorted.
-inline std::vector<int> heart_nodes(const TetMesh& m, const TagTable& tags) {
-  const std::vector<int> muscle = tags.of(std::vector<std::string>{"myocardium", "endocardium"});
-  std::vector<char> in(size_t(m.V.rows()), 0);
-  for (Eigen::Index t = 0; t < m.T.rows(); ++t)
-    if (std::binary_search(muscle.begin(), muscle.end(), m.tag[t]))
-      for (int a = 0; a < 4; ++a) in[size_t(m.T(t, a))] = 1;
-  std::vector<int> out;
-  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
-    if (in[size_t(i)]) out.push_back(int(i));
-  return out;
-}
+/// Nodes of the heart-muscle tets (myocardium, endocardium), sorted: the lead fields' own rule.
+inline std::vector<int> heart_nodes(const TetMesh& m, const TagTable& tags) { return forward::heart_nodes_of(m, tags); }
 
 /// Synthetic transmembrane potentials (#heart nodes by samples, mV, dt = 2 ms from 0):
 /// a wave from `origin` at 0.6 mm/ms, upstroke over ~2 ms from -85 to +20 mV, and a

@@ -6,7 +6,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
 #include <cmath>
+#include <map>
+#include <string>
 #include <limits>
 
 namespace ecgtwin::forward {
@@ -51,50 +57,71 @@ void write_cv_table(const std::string& path, const CvTable& table) {
   write_atomically(path, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
 }
 
+namespace {
+
+/// The metric of tet t, whose tissue has velocities v, into row t of m; or the reason it
+/// has none (FormatError text, "" when written).
+std::string fill_metric(const TetMesh& mesh, long t, const Velocities& v, const std::string& tissue, TetMetrics& m) {
+  if (v.isotropic()) {
+    const double w = 1 / (v.fibre * v.fibre);
+    m.row(t) << w, 0, 0, w, 0, w;
+    return "";
+  }
+  if (mesh.fibre.rows() != mesh.T.rows())
+    return "no fibres (cell data 'fibre') but tissue '" + tissue + "' is anisotropic; give fibres or isotropic velocities";
+  const Eigen::Vector3d f = mesh.fibre.row(t).transpose();
+  if (!f.allFinite() || !(f.norm() > 0)) return "tet " + std::to_string(t) + ": fibre is zero or not finite";
+  if (v.sheet == v.normal) { // transversely isotropic: no sheet needed
+    const Eigen::Vector3d a = f.normalized();
+    const Eigen::Matrix3d M = (1 / (v.sheet * v.sheet)) * Eigen::Matrix3d::Identity() +
+                              (1 / (v.fibre * v.fibre) - 1 / (v.sheet * v.sheet)) * a * a.transpose();
+    m.row(t) << M(0, 0), M(0, 1), M(0, 2), M(1, 1), M(1, 2), M(2, 2);
+    return "";
+  }
+  if (mesh.sheet.rows() != mesh.T.rows())
+    return "no sheets (cell data 'sheet') but tissue '" + tissue + "' has different sheet and normal velocities";
+  const Eigen::Vector3d s = mesh.sheet.row(t).transpose();
+  const Eigen::Vector3d s_perp = s - s.dot(f.normalized()) * f.normalized();
+  if (!s.allFinite() || !(s_perp.norm() > 1e-6 * s.norm()))
+    return "tet " + std::to_string(t) + ": sheet is zero, not finite or parallel to the fibre";
+  m.row(t) = metric_from_velocities(f, s, v.fibre, v.sheet, v.normal);
+  return "";
+}
+
+} // namespace
+
 TetMetrics tet_metrics(const TetMesh& mesh, const TagTable& tags, const CvTable& cv,
                        const std::string& mesh_name) {
   const long nt = mesh.T.rows();
-  std::map<int, const Velocities*> by_tag;
+  struct Tissue {
+    const Velocities* v;
+    std::string name;
+  };
+  std::map<int, Tissue> by_tag;
   for (const auto& [name, v] : cv.tissues)
-    for (int tag : tags.of(name)) by_tag[tag] = &v;
-  const bool fibres = mesh.fibre.rows() == nt, sheets = mesh.sheet.rows() == nt;
+    for (int tag : tags.of(name)) by_tag[tag] = {&v, tags.name_of(tag)};
   TetMetrics m(nt, 6);
-  long active = 0;
-  for (long t = 0; t < nt; ++t) {
-    const auto it = by_tag.find(mesh.tag[t]);
-    if (it == by_tag.end()) {
-      m.row(t).setConstant(std::numeric_limits<double>::quiet_NaN());
-      continue;
+  // Tets are independent: in parallel; the first bad tet (in tet order) is reported, as a
+  // serial loop would.
+  std::atomic<long> active{0}, first_bad{nt};
+  tbb::parallel_for(tbb::blocked_range<long>(0, nt, 4096), [&](const tbb::blocked_range<long>& r) {
+    long here = 0;
+    for (long t = r.begin(); t < r.end(); ++t) {
+      const auto it = by_tag.find(mesh.tag[t]);
+      if (it == by_tag.end()) {
+        m.row(t).setConstant(std::numeric_limits<double>::quiet_NaN());
+        continue;
+      }
+      ++here;
+      if (!fill_metric(mesh, t, *it->second.v, it->second.name, m).empty())
+        for (long b = first_bad.load(); t < b && !first_bad.compare_exchange_weak(b, t);) {
+        }
     }
-    ++active;
-    const Velocities& v = *it->second;
-    const std::string tissue = tags.name_of(mesh.tag[t]);
-    if (v.isotropic()) {
-      const double w = 1 / (v.fibre * v.fibre);
-      m.row(t) << w, 0, 0, w, 0, w;
-      continue;
-    }
-    if (!fibres)
-      throw FormatError(mesh_name, "no fibres (cell data 'fibre') but tissue '" + tissue +
-                                       "' is anisotropic; give fibres or isotropic velocities");
-    const Eigen::Vector3d f = mesh.fibre.row(t).transpose();
-    if (!f.allFinite() || !(f.norm() > 0))
-      throw FormatError(mesh_name, "tet " + std::to_string(t) + ": fibre is zero or not finite");
-    if (v.sheet == v.normal) { // transversely isotropic: no sheet needed
-      const Eigen::Vector3d a = f.normalized();
-      const Eigen::Matrix3d M = (1 / (v.sheet * v.sheet)) * Eigen::Matrix3d::Identity() +
-                                (1 / (v.fibre * v.fibre) - 1 / (v.sheet * v.sheet)) * a * a.transpose();
-      m.row(t) << M(0, 0), M(0, 1), M(0, 2), M(1, 1), M(1, 2), M(2, 2);
-      continue;
-    }
-    if (!sheets)
-      throw FormatError(mesh_name, "no sheets (cell data 'sheet') but tissue '" + tissue +
-                                       "' has different sheet and normal velocities");
-    const Eigen::Vector3d s = mesh.sheet.row(t).transpose();
-    const Eigen::Vector3d s_perp = s - s.dot(f.normalized()) * f.normalized();
-    if (!s.allFinite() || !(s_perp.norm() > 1e-6 * s.norm()))
-      throw FormatError(mesh_name, "tet " + std::to_string(t) + ": sheet is zero, not finite or parallel to the fibre");
-    m.row(t) = metric_from_velocities(f, s, v.fibre, v.sheet, v.normal);
+    active += here;
+  });
+  if (first_bad < nt) {
+    const Tissue& tissue = by_tag.at(mesh.tag[first_bad]);
+    throw FormatError(mesh_name, fill_metric(mesh, first_bad, *tissue.v, tissue.name, m));
   }
   if (active == 0)
     throw AlgorithmError(mesh_name + ": no tet belongs to a tissue with a conduction velocity (cv table: " +

@@ -12,6 +12,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #include <tbb/parallel_sort.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
@@ -22,6 +23,8 @@
 #include <ctime>
 #include <limits>
 #include <memory>
+#include <numeric>
+#include <mutex>
 #include <thread>
 #include <iterator>
 #include <utility>
@@ -50,6 +53,20 @@ using detail::renumber;
 
 constexpr int kOthers[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
 
+/// Runs body over [0, n): on the calling thread when `serial` (a meeting front's solve,
+/// run beside the others) or when n is below kParallelFrom (a loop's start and join cost
+/// more than so little work). The result does not depend on it (offers are minima).
+constexpr long kParallelFrom = 32;
+
+template <class F>
+void for_items(long n, bool serial, F&& body) {
+  if (serial || n < kParallelFrom) {
+    body(tbb::blocked_range<long>(0, n));
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<long>(0, n), body);
+}
+
 /// The solver's state and its rounds. Every round reads the values (and sources, fronts)
 /// of the previous round only and a node keeps the smallest (time, source) offered, so
 /// nothing depends on scheduling.
@@ -58,6 +75,11 @@ public:
   Solver(const Points& V, const Tets& T, const TetMetrics& m, const Eigen::VectorXd& initial, const EikonalOptions& o)
       : V_(V), T_(T), metrics_(m), initial_(initial), o_(o), nv_(V.rows()), labelled_(!o.sources.empty()),
         factored_(labelled_ && o.factor_correction), fctx_(V, nf_, o.sources, o.factor_metric_tolerance, o.factor_min_cos) {}
+
+  /// A solver for one meeting front (resolve_front) on its own state, sharing the
+  /// parent's tables and window; its loops run on the calling thread.
+  struct MeetingFront {};
+  Solver(const Solver& parent, MeetingFront);
 
   Eigen::VectorXd solve(EikonalStats& st);
 
@@ -69,8 +91,11 @@ private:
   const EikonalOptions& o_;
   const long nv_;
   const bool labelled_, factored_;
-  Csr nt_;
-  std::unique_ptr<TetGrams> K_;
+  Csr nt_own_;
+  std::unique_ptr<TetGrams> K_own_;
+  const Csr* nt_ = &nt_own_;  ///< the node->tet rows (the parent's in a meeting front's solver)
+  const TetGrams* K_ = nullptr;
+  bool serial_ = false;
   double window_ = kInf;
   long max_rounds_ = 0;
   EikonalStats st_;
@@ -99,6 +124,7 @@ private:
     return NodeFactor{s < 0 || !factored_ ? 0.0 : source_distance(o_.sources[std::size_t(s)], V_(i, 0), V_(i, 1), V_(i, 2)), s};
   }
   void set_up();
+  void allocate_state();
   void label_initial();
   void reset_candidates();
   bool offer(int i, double t, int s);
@@ -123,23 +149,39 @@ void Solver::set_up() {
     throw UsageError("solve_eikonal: tet node id out of range");
   if (T_.rows() >= (1L << 29)) throw UsageError("solve_eikonal: more than 2^29 tets");
   // The node->tet rows and the per-tet data are independent: built side by side.
-  tbb::parallel_invoke([&] { nt_ = node_tets(T_, metrics_, nv_); },
-                       [&] { K_ = std::make_unique<TetGrams>(tet_grams(V_, T_, metrics_)); });
+  tbb::parallel_invoke([&] { nt_own_ = node_tets(T_, metrics_, nv_); },
+                       [&] { K_own_ = std::make_unique<TetGrams>(tet_grams(V_, T_, metrics_)); });
+  K_ = K_own_.get();
   u_ = initial_;
-  changed_.assign(nv_, 0);
-  marked_ = HugeVector<std::atomic<unsigned char>>(nv_);
-  for (auto& a : marked_) a.store(0, std::memory_order_relaxed);
-  drop_.assign(nv_, std::numeric_limits<float>::infinity());
+  allocate_state();
   window_ = o_.window_scale > 0 ? o_.window_scale * median_height(*K_, metrics_) : kInf;
   for (long i = 0; i < nv_; ++i)
     if (u_[i] < kInf) pending_.push_back(int(i));
   label_initial();
   max_rounds_ = o_.max_rounds > 0 ? o_.max_rounds : 20 * std::max(nv_, 1L);
+  reset_candidates();
+}
+
+void Solver::allocate_state() {
+  changed_.assign(nv_, 0);
+  marked_ = HugeVector<std::atomic<unsigned char>>(nv_);
+  for (auto& a : marked_) a.store(0, std::memory_order_relaxed);
+  drop_.assign(nv_, std::numeric_limits<float>::infinity());
   cand_ = HugeVector<std::atomic<double>>(nv_);
   cand_src_.assign(nv_, -1);
   lock_ = HugeVector<std::atomic<unsigned char>>(nv_);
   for (long i = 0; i < nv_; ++i) lock_[i].store(0, std::memory_order_relaxed);
-  reset_candidates();
+}
+
+Solver::Solver(const Solver& p, MeetingFront)
+    : V_(p.V_), T_(p.T_), metrics_(p.metrics_), initial_(p.initial_), o_(p.o_), nv_(p.nv_), labelled_(p.labelled_),
+      factored_(p.factored_), nt_(p.nt_), K_(p.K_), serial_(true), window_(p.window_),
+      max_rounds_(std::max(p.max_rounds_ - p.st_.rounds, 0L)), front_of_(p.front_of_),
+      fctx_(p.V_, nf_, p.o_.sources, p.o_.factor_metric_tolerance, p.o_.factor_min_cos) {
+  u_.resize(nv_);
+  nf_.assign(nv_, NodeFactor{});
+  front_.assign(nv_, -1);
+  allocate_state();
 }
 
 /// Sources given: each node carries the source of its value (and T0 of that source at the
@@ -300,7 +342,7 @@ void Solver::release(double& top) {
 /// Each tet with a released vertex once (from its first released vertex): the vertices
 /// whose opposite face holds a released vertex get its offers.
 void Solver::visit_node(long k, const tbb::blocked_range<long>& r, long long& ev) {
-  const Csr& nt = nt_;
+  const Csr& nt = *nt_;
   const TetGrams& K = *K_;
   const int c = released_[std::size_t(k)];
   // The rounds wait on memory: fetch the tet records (vertices, Gram matrix, metric) of
@@ -341,9 +383,10 @@ void Solver::visit_node(long k, const tbb::blocked_range<long>& r, long long& ev
 void Solver::accept_touched() {
   std::vector<int> touched;
   for (auto& p : touched_parts_) touched.insert(touched.end(), p.begin(), p.end()), p.clear();
-  tbb::parallel_sort(touched.begin(), touched.end());
+  if (serial_ || long(touched.size()) < kParallelFrom) std::sort(touched.begin(), touched.end());
+  else tbb::parallel_sort(touched.begin(), touched.end());
   accept_.resize(touched.size());
-  tbb::parallel_for(tbb::blocked_range<long>(0, long(touched.size())), [&](const tbb::blocked_range<long>& r) {
+  for_items(long(touched.size()), serial_, [&](const tbb::blocked_range<long>& r) {
     for (long k = r.begin(); k < r.end(); ++k) {
       const int i = touched[std::size_t(k)];
       marked_[i].store(0, std::memory_order_relaxed);
@@ -377,7 +420,7 @@ void Solver::run_rounds() {
     release(top);
     for (const int p : released_) changed_[p] = 1;
     tbb::enumerable_thread_specific<long long> evaluated(0);
-    tbb::parallel_for(tbb::blocked_range<long>(0, long(released_.size())), [&](const tbb::blocked_range<long>& r) {
+    for_items(long(released_.size()), serial_, [&](const tbb::blocked_range<long>& r) {
       long long& ev = evaluated.local();
       for (long k = r.begin(); k < r.end(); ++k) visit_node(k, r, ev);
     });
@@ -420,8 +463,8 @@ void Solver::resolve_front(const FrontBand& b, const Eigen::VectorXd& first, con
   }
   // Released first: the stimuli (above) and the kept nodes next to a band node.
   for (const int i : b.nodes)
-    for (long e = nt_.start[i]; e < nt_.start[i + 1]; ++e)
-      for (const int v : K_->nodes[std::size_t(nt_.items[e] >> 2)].v)
+    for (long e = nt_->start[i]; e < nt_->start[i + 1]; ++e)
+      for (const int v : K_->nodes[std::size_t(nt_->items[e] >> 2)].v)
         if (u_[v] < kInf && !b.in[std::size_t(v)]) pending_.push_back(v);
   std::sort(pending_.begin(), pending_.end());
   pending_.erase(std::unique(pending_.begin(), pending_.end()), pending_.end());
@@ -432,26 +475,38 @@ void Solver::resolve_front(const FrontBand& b, const Eigen::VectorXd& first, con
 /// Where fronts meet, the rounds gave each front only its own vertices: a node near a
 /// meeting line missed the values the other front's nodes have in that front's own run,
 /// and came out later than the minimum of the single-front runs. Each front that meets
-/// another is solved again alone over its band (resolve_front); the result is the
-/// minimum over these runs and the first one.
+/// another is solved again alone over its band (resolve_front), each on its own solver,
+/// side by side; the result is the minimum over these runs and the first one (a minimum:
+/// the same in any order).
 void Solver::resolve_meetings() {
   if (!labelled_ || o_.meeting_rings <= 0) return;
-  const std::vector<FrontBand> bands = meeting_bands(nt_, *K_, T_.rows(), u_, front_, o_.meeting_rings);
+  const std::vector<FrontBand> bands = meeting_bands(*nt_, *K_, T_.rows(), u_, front_, o_.meeting_rings);
   if (bands.empty()) return;
   const HugeVector<double> margin = meeting_margins(*K_, T_.rows(), nv_, o_.meeting_margin);
   const Eigen::VectorXd first = u_;
   const HugeVector<NodeFactor> nf_first = nf_;
   const HugeVector<int> front_first = front_;
-  Eigen::VectorXd best = u_;
-  HugeVector<double> capv(nv_);
-  cap_ = capv.data();
-  for (const FrontBand& b : bands) {
-    resolve_front(b, first, nf_first, front_first, margin, capv);
-    for (long i = 0; i < nv_; ++i) best[i] = std::min(best[i], u_[i]);
-    ++st_.meeting_fronts;
-  }
-  cap_ = nullptr;
-  u_ = best;
+  // The largest bands first, each taken by the next free thread: the threads finish
+  // close together.
+  std::vector<std::size_t> order(bands.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return bands[a].nodes.size() > bands[b].nodes.size(); });
+  std::atomic<std::size_t> next{0};
+  std::mutex merge;
+  const int workers = std::min(tbb::this_task_arena::max_concurrency(), int(bands.size()));
+  tbb::parallel_for(0, workers, [&](int) {
+    for (std::size_t k; (k = next.fetch_add(1)) < order.size();) {
+      Solver one(*this, MeetingFront{});
+      HugeVector<double> capv(nv_);
+      one.cap_ = capv.data();
+      one.resolve_front(bands[order[k]], first, nf_first, front_first, margin, capv);
+      const std::lock_guard<std::mutex> hold(merge);
+      for (long i = 0; i < nv_; ++i) u_[i] = std::min(u_[i], one.u_[i]);
+      st_.rounds += one.st_.rounds, st_.updates += one.st_.updates, st_.changes += one.st_.changes;
+      ++st_.meeting_fronts;
+    }
+  });
 }
 
 Eigen::VectorXd Solver::solve(EikonalStats& st) {

@@ -3,6 +3,8 @@
 #include "core/errors.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <utility>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
@@ -15,6 +17,67 @@ namespace {
 
 bool same_face(const TetFace& a, const TetFace& b) {
   return a.v[0] == b.v[0] && a.v[1] == b.v[1] && a.v[2] == b.v[2];
+}
+
+// Face `code` (4·tet + local face) with its point ids sorted.
+TetFace tet_face(const Tets& T, std::uint32_t code) {
+  TetFace f;
+  const Eigen::Index t = Eigen::Index(code >> 2);
+  for (int i = 0; i < 3; ++i) f.v[i] = T(t, kTetFaces[code & 3][i]);
+  std::sort(f.v, f.v + 3);
+  f.code = code;
+  return f;
+}
+
+// The sort order of sorted_tet_faces: by point ids, then code (total, so the parallel sort
+// does not depend on the thread count).
+// (A function object, so that the sort inlines it.)
+struct FaceLess {
+  bool operator()(const TetFace& a, const TetFace& b) const {
+    if (a.v[0] != b.v[0]) return a.v[0] < b.v[0];
+    if (a.v[1] != b.v[1]) return a.v[1] < b.v[1];
+    if (a.v[2] != b.v[2]) return a.v[2] < b.v[2];
+    return a.code < b.code;
+  }
+};
+
+bool face_before(const TetFace& a, const TetFace& b) {
+  if (a.v[0] != b.v[0]) return a.v[0] < b.v[0];
+  if (a.v[1] != b.v[1]) return a.v[1] < b.v[1];
+  return a.v[2] < b.v[2];
+}
+
+// The listed faces, sorted as by sorted_tet_faces.
+std::vector<TetFace> sorted_faces(const Tets& T, const std::vector<std::uint32_t>& codes) {
+  std::vector<TetFace> faces(codes.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, codes.size(), 16384), [&](const auto& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) faces[i] = tet_face(T, codes[i]);
+  });
+  tbb::parallel_sort(faces.begin(), faces.end(), FaceLess{});
+  return faces;
+}
+
+// The faces of the tets in `in`, and those of the other tets whose three points all
+// belong to a tet in `in` (the only ones that can share a face with the set), each sorted.
+// Sorting these instead of every face of the mesh: a heart's muscle is a fraction of a
+// mesh with its halo.
+std::pair<std::vector<TetFace>, std::vector<TetFace>> set_and_rim_faces(const Tets& T, const std::vector<char>& in) {
+  if (T.rows() >= (Eigen::Index(1) << 30))
+    throw AlgorithmError("sorted_tet_faces: more than 2^30 tets");
+  std::vector<char> point_in(size_t(T.size() > 0 ? T.maxCoeff() + 1 : 0), 0);
+  std::vector<std::uint32_t> own, rim;
+  for (Eigen::Index t = 0; t < T.rows(); ++t)
+    if (in[size_t(t)])
+      for (int k = 0; k < 4; ++k) point_in[size_t(T(t, k))] = 1, own.push_back(std::uint32_t(t * 4 + k));
+  for (Eigen::Index t = 0; t < T.rows(); ++t) {
+    if (in[size_t(t)]) continue;
+    const int inside = point_in[size_t(T(t, 0))] + point_in[size_t(T(t, 1))] + point_in[size_t(T(t, 2))] +
+                       point_in[size_t(T(t, 3))];
+    if (inside < 3) continue;
+    for (int k = 0; k < 4; ++k)
+      if (inside == 4 || !point_in[size_t(T(t, k))]) rim.push_back(std::uint32_t(t * 4 + k));
+  }
+  return {sorted_faces(T, own), sorted_faces(T, rim)};
 }
 
 std::vector<char> tag_mask(const Eigen::VectorXi& tag, std::vector<int> tags) {
@@ -70,19 +133,9 @@ std::vector<TetFace> sorted_tet_faces(const Tets& T) {
   std::vector<TetFace> faces(size_t(T.rows()) * 4);
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, T.rows(), 4096), [&](const auto& r) {
     for (Eigen::Index t = r.begin(); t != r.end(); ++t)
-      for (int k = 0; k < 4; ++k) {
-        TetFace& f = faces[size_t(t) * 4 + size_t(k)];
-        for (int i = 0; i < 3; ++i) f.v[i] = T(t, kTetFaces[k][i]);
-        std::sort(f.v, f.v + 3);
-        f.code = std::uint32_t(t * 4 + k);
-      }
+      for (int k = 0; k < 4; ++k) faces[size_t(t) * 4 + size_t(k)] = tet_face(T, std::uint32_t(t * 4 + k));
   });
-  tbb::parallel_sort(faces.begin(), faces.end(), [](const TetFace& a, const TetFace& b) {
-    if (a.v[0] != b.v[0]) return a.v[0] < b.v[0];
-    if (a.v[1] != b.v[1]) return a.v[1] < b.v[1];
-    if (a.v[2] != b.v[2]) return a.v[2] < b.v[2];
-    return a.code < b.code;
-  });
+  tbb::parallel_sort(faces.begin(), faces.end(), FaceLess{});
   return faces;
 }
 
@@ -100,23 +153,20 @@ std::vector<std::uint32_t> single_face_codes(const Tets& T) {
 
 Boundary boundary_of(const TetMesh& m, const std::vector<int>& tags) {
   const std::vector<char> in = tag_mask(m.tag, tags);
-  const std::vector<TetFace> faces = sorted_tet_faces(m.T);
+  const auto [faces, rim] = set_and_rim_faces(m.T, in);
   std::vector<Pick> picks;
+  size_t r = 0; // the rim faces before r precede faces[i]
   for (size_t i = 0; i < faces.size();) {
     size_t j = i + 1;
     while (j < faces.size() && same_face(faces[i], faces[j])) ++j;
-    const auto tet = [&](size_t k) { return int(faces[k].code >> 2); };
-    if (j - i == 1) {
-      if (in[size_t(tet(i))]) picks.push_back({faces[i].code, -1});
-    } else if (j - i == 2) {
-      if (in[size_t(tet(i))] && !in[size_t(tet(i + 1))]) picks.push_back({faces[i].code, tet(i + 1)});
-      if (in[size_t(tet(i + 1))] && !in[size_t(tet(i))]) picks.push_back({faces[i + 1].code, tet(i)});
-    } else {
-      for (size_t k = i; k < j; ++k)
-        if (in[size_t(tet(k))])
-          throw AlgorithmError(face_name(faces[i]) + " is shared by " + std::to_string(j - i) +
-                               " tets (non-manifold); run `ecgtwin info` on the mesh");
-    }
+    while (r < rim.size() && face_before(rim[r], faces[i])) ++r;
+    size_t e = r;
+    while (e < rim.size() && same_face(rim[e], faces[i])) ++e;
+    const size_t users = (j - i) + (e - r);
+    if (users > 2)
+      throw AlgorithmError(face_name(faces[i]) + " is shared by " + std::to_string(users) +
+                           " tets (non-manifold); run `ecgtwin info` on the mesh");
+    if (j - i == 1) picks.push_back({faces[i].code, e > r ? int(rim[r].code >> 2) : -1});
     i = j;
   }
   return assemble(m, picks);

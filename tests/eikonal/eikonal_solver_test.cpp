@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <random>
 
 namespace ecgtwin {
@@ -201,6 +202,21 @@ TEST(Eikonal, BadInputIsRefusedWithTheEntityNamed) {
   } catch (const FormatError& e) {
     EXPECT_NE(std::string(e.what()).find("heart.vtu"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("no fibres"), std::string::npos) << e.what();
+  }
+  // Several bad fibres on a mesh large enough to be checked in parallel: the first tet
+  // in tet order is named, at any thread count.
+  TetMesh big = fibred_block(40, 10);
+  for (Eigen::Index t = big.T.rows() - 1; t >= 1000; t -= 997) big.fibre.row(t).setZero();
+  big.fibre.row(1000).setZero();
+  big.fibre(1003, 1) = std::numeric_limits<double>::quiet_NaN();
+  for (const int threads : {1, 2}) {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    try {
+      forward::compute_activation(big, default_tag_table(), forward::default_cv_table(), {site("apex", 0, {0})}, o);
+      FAIL();
+    } catch (const FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find("tet 1000: fibre is zero or not finite"), std::string::npos) << e.what();
+    }
   }
   // A ball holding no node.
   forward::StimulusSite ball;

@@ -7,7 +7,13 @@
 #include "geometry/make_block.h"
 #include "geometry/submesh.h"
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
+#include <map>
+#include <optional>
+#include <random>
+#include <vector>
 #include <gtest/gtest.h>
 
 using namespace ecgtwin;
@@ -137,4 +143,74 @@ TEST(Boundary, InvertedTetStillOutward) {
   const Boundary b = boundary_of(m, {1, 2});
   EXPECT_NEAR(check_surface(m.V, b.F).enclosed_volume, 1000.0, 1e-9);
   EXPECT_TRUE(check_surface(m.V, b.F).oriented());
+}
+
+namespace {
+
+// The boundary of a tag set by its definition, over every face of every tet: (tet, local
+// face, neighbour) of each face of a set tet that no other set tet has; neighbour the one
+// other tet holding it (-1: none). Empty optional: a face of the set held by > 2 tets.
+std::optional<std::vector<std::array<int, 3>>> boundary_by_definition(const TetMesh& m, const std::vector<int>& tags) {
+  const auto in = [&](Eigen::Index t) { return std::find(tags.begin(), tags.end(), m.tag[t]) != tags.end(); };
+  std::map<std::array<int, 3>, std::vector<int>> users;
+  for (Eigen::Index t = 0; t < m.T.rows(); ++t)
+    for (int k = 0; k < 4; ++k) {
+      std::array<int, 3> f;
+      for (int i = 0; i < 3; ++i) f[size_t(i)] = m.T(t, kTetFaces[k][i]);
+      std::sort(f.begin(), f.end());
+      users[f].push_back(int(t * 4 + k));
+    }
+  std::vector<std::array<int, 3>> out;
+  for (const auto& [f, codes] : users) {
+    const long set_users = std::count_if(codes.begin(), codes.end(), [&](int c) { return in(c >> 2); });
+    if (set_users == 0) continue;
+    if (codes.size() > 2) return std::nullopt;
+    if (set_users == 2) continue;
+    const int mine = in(codes[0] >> 2) ? codes[0] : codes[1];
+    const int other = codes.size() == 2 ? (mine == codes[0] ? codes[1] : codes[0]) >> 2 : -1;
+    out.push_back({mine >> 2, mine & 3, other});
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+} // namespace
+
+// Random tag sets on blocks of random sizes, with tets duplicated to make non-manifold
+// faces: boundary_of gives the faces, tets and neighbours of the definition, or throws
+// exactly when the definition finds a face of the set held by more than two tets.
+TEST(Boundary, RandomTagSetsMatchTheDefinition) {
+  std::mt19937 rng(12345);
+  for (int trial = 0; trial < 60; ++trial) {
+    BlockOptions o;
+    o.nx = 1 + int(rng() % 4), o.ny = 1 + int(rng() % 4), o.nz = 1 + int(rng() % 3);
+    TetMesh m = make_block(o);
+    if (trial % 3 == 2) { // a duplicated tet: its four faces are held by three tets
+      const Eigen::Index t = Eigen::Index(rng() % std::uint32_t(m.T.rows()));
+      m.T.conservativeResize(m.T.rows() + 1, 4);
+      m.T.row(m.T.rows() - 1) = m.T.row(t);
+      m.tag.conservativeResize(m.tag.size() + 1);
+    }
+    for (Eigen::Index t = 0; t < m.tag.size(); ++t) m.tag[t] = 1 + int(rng() % 4);
+    const std::vector<int> tags = trial % 2 ? std::vector<int>{1, 3} : std::vector<int>{2};
+    const auto want = boundary_by_definition(m, tags);
+    if (!want) {
+      EXPECT_THROW(boundary_of(m, tags), AlgorithmError) << "trial " << trial;
+      continue;
+    }
+    const Boundary b = boundary_of(m, tags);
+    std::vector<std::array<int, 3>> got;
+    for (Eigen::Index f = 0; f < b.F.rows(); ++f) {
+      int local = -1;
+      for (int k = 0; k < 4; ++k) {
+        std::array<int, 3> a{m.T(b.tet[f], kTetFaces[k][0]), m.T(b.tet[f], kTetFaces[k][1]), m.T(b.tet[f], kTetFaces[k][2])};
+        std::array<int, 3> g{b.F(f, 0), b.F(f, 1), b.F(f, 2)};
+        std::sort(a.begin(), a.end()), std::sort(g.begin(), g.end());
+        if (a == g) local = k;
+      }
+      got.push_back({b.tet[f], local, b.neighbour[f]});
+    }
+    EXPECT_TRUE(std::is_sorted(got.begin(), got.end())) << "trial " << trial; // (tet, local face) order
+    EXPECT_EQ(got, *want) << "trial " << trial;
+  }
 }

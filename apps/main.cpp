@@ -124,6 +124,7 @@ int run(CLI::App& app, int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
+  ecgtwin::start_with_huge_pages(argv); // returns at once when they are on
   ecgtwin::initialise_process(); // BLAS on one thread, MPI defaults, exit handler
   CLI::App app{"ecgtwin: heart-torso anatomy cohorts and their 12-lead ECGs"};
   app.formatter(ecgtwin::cli::plain_formatter());

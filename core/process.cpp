@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <dlfcn.h>
 #include <mutex>
+#include <string>
+#include <unistd.h>
 #include <vector>
 
 namespace ecgtwin {
@@ -62,6 +64,16 @@ void initialise_process() {
     std::atexit(run_exit_shutdowns);
   });
   pin_loaded_blas();
+}
+
+void start_with_huge_pages(char** argv) {
+  const char* set = std::getenv("GLIBC_TUNABLES");
+  const std::string tunables = set ? set : "";
+  if (tunables.find("glibc.malloc.hugetlb") != std::string::npos) return;
+  const std::string with = (tunables.empty() ? "" : tunables + ":") + "glibc.malloc.hugetlb=1";
+  if (setenv("GLIBC_TUNABLES", with.c_str(), 1) != 0) return;
+  execv("/proc/self/exe", argv);
+  // Not restarted (no /proc): the variable stays for child processes, which is harmless.
 }
 
 void at_process_exit(void (*shutdown)()) {

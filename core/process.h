@@ -22,6 +22,17 @@ namespace ecgtwin {
 
 void initialise_process();
 
+/// For a program's main(), before anything else: malloc in transparent huge pages. The
+/// arrays of a heart or torso mesh and its solvers are hundreds of MB; with 4 KiB pages
+/// their first touches and TLB misses cost a fifth of a run (the paper heart's `eikonal`:
+/// 4.9 -> 3.3 s CPU), and outputs do not depend on it. glibc takes the setting
+/// (GLIBC_TUNABLES=glibc.malloc.hugetlb=1) only at start-up, so when GLIBC_TUNABLES has
+/// no glibc.malloc.hugetlb entry this adds it and starts the program again, same
+/// arguments (execv of /proc/self/exe); it returns when there was nothing to do or the
+/// restart failed (then the run goes on with small pages). An entry of the caller's own,
+/// e.g. glibc.malloc.hugetlb=0, is kept as it is: that turns it off.
+void start_with_huge_pages(char** argv);
+
 /// Runs `shutdown` once at normal process exit (after main returns or exit()), before
 /// static objects of this library are destroyed. The only atexit of ecgtwin.
 void at_process_exit(void (*shutdown)());

@@ -3,11 +3,11 @@
 #include "core/errors.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <utility>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 namespace ecgtwin {
 
@@ -47,13 +47,32 @@ bool face_before(const TetFace& a, const TetFace& b) {
   return a.v[2] < b.v[2];
 }
 
+// Sorts faces by FaceLess: bucketed by their smallest point id (a counting sort, linear),
+// then each bucket (about 20 faces) sorted alone, in parallel. Faster than one comparison
+// sort of millions of faces; the same order, as FaceLess is total.
+void sort_faces(std::vector<TetFace>& faces, size_t n_points) {
+  std::vector<size_t> start(n_points + 1, 0);
+  for (const TetFace& f : faces) ++start[size_t(f.v[0]) + 1];
+  for (size_t p = 0; p < n_points; ++p) start[p + 1] += start[p];
+  std::vector<TetFace> bucketed(faces.size());
+  std::vector<size_t> fill(start.begin(), start.end() - 1);
+  for (const TetFace& f : faces) bucketed[fill[size_t(f.v[0])]++] = f;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n_points, 1024), [&](const auto& r) {
+    for (size_t p = r.begin(); p != r.end(); ++p)
+      std::sort(bucketed.begin() + std::ptrdiff_t(start[p]), bucketed.begin() + std::ptrdiff_t(start[p + 1]), FaceLess{});
+  });
+  faces.swap(bucketed);
+}
+
+size_t point_count(const Tets& T) { return T.size() > 0 ? size_t(T.maxCoeff()) + 1 : 0; }
+
 // The listed faces, sorted as by sorted_tet_faces.
 std::vector<TetFace> sorted_faces(const Tets& T, const std::vector<std::uint32_t>& codes) {
   std::vector<TetFace> faces(codes.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, codes.size(), 16384), [&](const auto& r) {
     for (size_t i = r.begin(); i != r.end(); ++i) faces[i] = tet_face(T, codes[i]);
   });
-  tbb::parallel_sort(faces.begin(), faces.end(), FaceLess{});
+  sort_faces(faces, point_count(T));
   return faces;
 }
 
@@ -64,7 +83,7 @@ std::vector<TetFace> sorted_faces(const Tets& T, const std::vector<std::uint32_t
 std::pair<std::vector<TetFace>, std::vector<TetFace>> set_and_rim_faces(const Tets& T, const std::vector<char>& in) {
   if (T.rows() >= (Eigen::Index(1) << 30))
     throw AlgorithmError("sorted_tet_faces: more than 2^30 tets");
-  std::vector<char> point_in(size_t(T.size() > 0 ? T.maxCoeff() + 1 : 0), 0);
+  std::vector<char> point_in(point_count(T), 0);
   std::vector<std::uint32_t> own, rim;
   for (Eigen::Index t = 0; t < T.rows(); ++t)
     if (in[size_t(t)])
@@ -135,7 +154,7 @@ std::vector<TetFace> sorted_tet_faces(const Tets& T) {
     for (Eigen::Index t = r.begin(); t != r.end(); ++t)
       for (int k = 0; k < 4; ++k) faces[size_t(t) * 4 + size_t(k)] = tet_face(T, std::uint32_t(t * 4 + k));
   });
-  tbb::parallel_sort(faces.begin(), faces.end(), FaceLess{});
+  sort_faces(faces, point_count(T));
   return faces;
 }
 

@@ -25,7 +25,9 @@ export OPENBLAS_NUM_THREADS
 # Transparent huge pages for malloc (glibc >= 2.35 reads it at start-up; older glibc ignores
 # it): the large arrays of lead fields, AMG set-up, remesh and Eikonal then fault in 2 MiB
 # pages, 22-34 % less CPU on a lead-field call, outputs byte-identical
-# (docs/forward_leadfield.md). HUGE_PAGES= (empty) turns it off.
+# (docs/forward_leadfield.md). The binary turns it on by itself when GLIBC_TUNABLES has
+# no hugetlb entry; exported here so that every call's JSON records it.
+# HUGE_PAGES=glibc.malloc.hugetlb=0 turns it off.
 HUGE_PAGES ?= glibc.malloc.hugetlb=1
 ifneq ($(HUGE_PAGES),)
 export GLIBC_TUNABLES := $(if $(GLIBC_TUNABLES),$(GLIBC_TUNABLES):)$(HUGE_PAGES)

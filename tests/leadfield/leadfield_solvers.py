@@ -1,7 +1,7 @@
 """`ecgtwin leadfield --solver` on the sample anatomy (meshes/tiny.vtu): the AMG path
 (hypre BoomerAMG + CG, started without mpirun) prints nothing on stderr, writes lead
-weights byte-identical at --threads 1 and 2 and with malloc in huge pages (study.mk's
-GLIBC_TUNABLES), and agrees with CHOLMOD to 1e-8 relative at
+weights byte-identical at --threads 1 and 2 and with malloc in huge pages on and off
+(GLIBC_TUNABLES), and agrees with CHOLMOD to 1e-8 relative at
 --solver-tol 1e-10 (both solve the same grounded system; the issue's reciprocity bound),
 to 3e-6 at the default tolerance 1e-8 (looser than at 1e-10, as it must be); the 12-lead
 ECG (`ecg` verb) at --solver-tol 1e-8 and 1e-6 within 300 x the tolerance per lead.
@@ -35,11 +35,12 @@ for th in ("1", "2"):
         "-o", f"lf_a{th}.json", "-q")
 run("leadfield", m, "--electrodes", "el.json", "--solver", "amg", "-o", "lf_adef.json", "-q")
 assert open("lf_a1.npy", "rb").read() == open("lf_a2.npy", "rb").read(), "amg W differs at 1 and 2 threads"
-# pipelines/study.mk runs every verb with malloc in transparent huge pages: the same bytes.
-huge = dict(os.environ, GLIBC_TUNABLES="glibc.malloc.hugetlb=1")
+# The binary runs with malloc in transparent huge pages unless told otherwise
+# (core/process.h): the same bytes with them off.
+small_pages = dict(os.environ, GLIBC_TUNABLES="glibc.malloc.hugetlb=0")
 run("leadfield", m, "--electrodes", "el.json", "--solver", "amg", "--solver-tol", "1e-10", "--threads", "1",
-    "-o", "lf_huge.json", "-q", env=huge)
-assert open("lf_a1.npy", "rb").read() == open("lf_huge.npy", "rb").read(), "amg W differs with huge pages"
+    "-o", "lf_small_pages.json", "-q", env=small_pages)
+assert open("lf_a1.npy", "rb").read() == open("lf_small_pages.npy", "rb").read(), "amg W differs without huge pages"
 # The metadata too, byte for byte, once its own file name (the "weights" entry) is aligned.
 j1, j2 = open("lf_a1.json").read(), open("lf_a2.json").read()
 assert '"lf_a1.npy"' in j1 and j1.replace('"lf_a1.npy"', '"lf_a2.npy"') == j2, "amg lf.json differs at 1 and 2 threads"

@@ -2,7 +2,8 @@
 (GLIBC_TUNABLES=glibc.malloc.hugetlb=1) unless the caller's GLIBC_TUNABLES has a hugetlb
 entry (core/process.h, start_with_huge_pages):
 - without GLIBC_TUNABLES, or with another tunable only, the dynamic loader starts the
-  program twice (LD_DEBUG=libs); with glibc.malloc.hugetlb=0 or =1 set, once;
+  program twice (LD_DEBUG=libs; once where /proc is not mounted); with
+  glibc.malloc.hugetlb=0 or =1 set, once;
 - the outputs do not depend on it: `eikonal` on the tiny model writes byte-identical
   files with huge pages on and off, and a refused input gives the same exit code and the
   same one line on stderr either way."""
@@ -36,7 +37,10 @@ def starts(tunables):
     return p.stderr.count("initialize program:")
 
 
-for tunables, want in [(None, 2), ("glibc.malloc.check=0", 2), ("glibc.malloc.hugetlb=0", 1),
+# Without /proc (a bare chroot) there is no restart by design: then only the outputs are
+# compared.
+restarts = 2 if os.path.exists("/proc/self/exe") else 1
+for tunables, want in [(None, restarts), ("glibc.malloc.check=0", restarts), ("glibc.malloc.hugetlb=0", 1),
                        ("glibc.malloc.hugetlb=1", 1), ("glibc.malloc.check=0:glibc.malloc.hugetlb=0", 1)]:
     got = starts(tunables)
     if got != want:

@@ -2,7 +2,7 @@
 """Where a lead's T wave comes from, region by region of the ventricles.
 
     bench/calibration/v1_regions.py --ecgtwin build/apps/ecgtwin --model small.vtu --weights lf.json \
-        --cal meshes/small_HR06004 [--leads V1,V2,aVL] [--beat HR06004.csv]
+        --cal meshes/small_HR06004 [--leads V1,V2,aVL] [--beat HR06004.csv] [--tags tags.json]
 
 The heart's nodes (those of the lead weights) are split by distance into the septum (both
 blood pools nearer than the epicardium), the RV free wall and the LV free wall (the free
@@ -21,6 +21,8 @@ as `ecgtwin anatomy`'s transmural coordinate takes it (the base included here).
    the fit's gain) is integrated from 10 ms after the last activation to 5 tau_rep after the
    last repolarisation. Per region, what each APD term adds: the area with the term minus
    the area with that term removed in that region only. "base" is the area with no APD term.
+   The coordinates are those of ecg_simulation.cpp (transmural from the model, apico-basal
+   from the activated nodes' long axis, LV-RV by shortest edge paths to the blood pools).
 3. With --beat: the transmural coordinate set to 0 in one region at a time (the model
    rewritten, the mesh hash ignores point data) and evaluated by `calibrate` with no
    evaluation: median CC QRS / T, T polarities right, and per lead the T-wave area
@@ -37,11 +39,12 @@ import tempfile
 
 import meshio
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
 from scipy.spatial import cKDTree
 
 REGIONS = ("septum", "RV free wall", "LV free wall")
-BLOOD = {"lv_blood": 2, "rv_blood": 3}
-WALL = (1, 14)  # myocardium, endocardium (`ecgtwin tags`)
+DEFAULT_TAGS = {"myocardium": [1], "endocardium": [14], "lv_blood": [2], "rv_blood": [3]}  # `ecgtwin tags`
 
 
 def run(cmd):
@@ -65,15 +68,16 @@ def lead_weights(lf_path):
     return np.array(lf["heart_nodes"]), leads
 
 
-def regions(mesh, heart):
+def regions(mesh, heart, tags):
     """Region masks over `heart`, the distances (mm) to the nearest pool and epicardium,
     and which nodes lie on both surfaces."""
     tag, tets, P = mesh.cell_data["tag"][0], mesh.cells[0].data, mesh.points
-    nodes = lambda tags: np.unique(tets[np.isin(tag, tags)].ravel())  # noqa: E731
-    wall = nodes(WALL)
-    other = nodes([t for t in np.unique(tag) if t not in WALL + tuple(BLOOD.values())])
+    nodes = lambda t: np.unique(tets[np.isin(tag, t)].ravel())  # noqa: E731
+    wall_tags = tags["myocardium"] + tags["endocardium"]
+    wall = nodes(wall_tags)
+    other = nodes([t for t in np.unique(tag) if t not in wall_tags + tags["lv_blood"] + tags["rv_blood"]])
     dist = lambda s: cKDTree(P[np.intersect1d(wall, s)]).query(P[heart])[0]  # noqa: E731
-    d_lv, d_rv, d_epi = dist(nodes([BLOOD["lv_blood"]])), dist(nodes([BLOOD["rv_blood"]])), dist(other)
+    d_lv, d_rv, d_epi = dist(nodes(tags["lv_blood"])), dist(nodes(tags["rv_blood"])), dist(other)
     d_pool = np.minimum(d_lv, d_rv)
     septum = np.maximum(d_lv, d_rv) < d_epi
     masks = {"septum": septum, "RV free wall": ~septum & (d_rv < d_lv), "LV free wall": ~septum & (d_rv >= d_lv)}
@@ -92,6 +96,22 @@ def apicobasal(P, act):
     out = np.full(len(P), np.nan)
     out[idx] = z
     return out
+
+
+def ventricle(mesh, tags):
+    """ventricle_coordinate.cpp's LV-RV coordinate d_L / (d_L + d_R): shortest edge paths
+    through the ventricular cells to the nodes of each blood pool."""
+    tag, tets, P = mesh.cell_data["tag"][0], mesh.cells[0].data, mesh.points
+    sel = tets[np.isin(tag, tags["myocardium"] + tags["endocardium"] + tags["lv_blood"] + tags["rv_blood"])]
+    pairs = np.array([(a, b) for a in range(4) for b in range(4) if a < b])
+    i, j = sel[:, pairs[:, 0]].ravel(), sel[:, pairs[:, 1]].ravel()
+    graph = coo_matrix((np.linalg.norm(P[i] - P[j], axis=1), (i, j)), shape=(len(P), len(P))).tocsr()
+    pool = lambda t: np.unique(tets[np.isin(tag, t)].ravel())  # noqa: E731
+    d_l = dijkstra(graph, directed=False, indices=pool(tags["lv_blood"]), min_only=True)
+    d_r = dijkstra(graph, directed=False, indices=pool(tags["rv_blood"]), min_only=True)
+    total = d_l + d_r
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(np.isfinite(total), np.where(total > 0, d_l / total, 0.5), np.nan)
 
 
 def coordinates_table(masks, d_pool, d_epi, both, e, leads, names):
@@ -148,6 +168,7 @@ def area_table(ap, T, terms, masks, leads, names):
 
 
 def ablations(a, mesh, heart, masks, names, tmp):
+    tag_flag = ["--tags", a.tags] if a.tags else []
     variants = [("as it is", None)] + [(f"e = 0 in the {r}", r) for r in REGIONS]
     print("\n| transmural coordinate | median CC QRS / T | T polarity right | "
           + " | ".join(f"{n} T area / CC" for n in names) + " |")
@@ -163,7 +184,7 @@ def ablations(a, mesh, heart, masks, names, tmp):
             model = os.path.join(tmp, "model.vtu")
             meshio.write(model, mesh, binary=True)
         out = lambda name: os.path.join(tmp, name)  # noqa: E731
-        run([a.ecgtwin, "calibrate", model, "--weights", a.weights, "--beat", a.beat, "--stimuli",
+        run([a.ecgtwin, "calibrate", model, "--weights", a.weights, "--beat", a.beat] + tag_flag + ["--stimuli",
              a.cal + "_stimuli.json", "--cv", a.cal + "_cv.json", "--ap", a.cal + "_ap.json", "--fixed-sites",
              "--activation-evaluations", "0", "--repolarisation-evaluations", "0", "--out-stimuli", out("s.json"),
              "--out-cv", out("c.json"), "--out-ap", out("a.json"), "-o", out("fit.json"), "-q"])
@@ -183,32 +204,35 @@ def main():
     ap.add_argument("--cal", required=True, help="prefix of the calibration's _stimuli/_cv/_ap.json")
     ap.add_argument("--leads", default="V1", help="leads to list (default V1)")
     ap.add_argument("--beat", help="the mean beat (CSV): also the ablations of part 3")
+    ap.add_argument("--tags", help="tag table JSON (tissue name -> tag numbers); default numbering if absent")
     a = ap.parse_args()
     try:
         mesh = meshio.read(a.model)
         heart, leads = lead_weights(a.weights)
         with open(a.cal + "_ap.json") as f:
             apj = json.load(f)
+        tags = dict(DEFAULT_TAGS)
+        if a.tags:
+            with open(a.tags) as f:
+                tags.update({k: v for k, v in json.load(f).items() if k in DEFAULT_TAGS})
     except (OSError, ValueError, KeyError) as err:
         sys.stderr.write(f"v1_regions: {err}\n")
         sys.exit(3)
     names = a.leads.split(",")
     if any(n not in leads for n in names):
         ap.error(f"--leads: one of {', '.join(leads)}")
-    masks, d_pool, d_epi, both = regions(mesh, heart)
+    masks, d_pool, d_epi, both = regions(mesh, heart, tags)
     e = mesh.point_data["transmural"][heart].astype(float)
     e[e < 0] = np.nan
     coordinates_table(masks, d_pool, d_epi, both, e, leads, names)
     with tempfile.TemporaryDirectory() as tmp:
         act_path = os.path.join(tmp, "act.vtu")
-        run([a.ecgtwin, "eikonal", a.model, "--stimuli", a.cal + "_stimuli.json", "--cv", a.cal + "_cv.json",
+        run([a.ecgtwin, "eikonal", a.model] + (["--tags", a.tags] if a.tags else []) + ["--stimuli", a.cal + "_stimuli.json", "--cv", a.cal + "_cv.json",
              "-o", act_path, "-q"])
         act = meshio.read(act_path).point_data["activation"]
         z = apicobasal(mesh.points, act)[heart]
         T = act[heart]
-        v = np.zeros(len(heart))  # lvrv_ms: the graph coordinate of ventricle_coordinate.cpp, not rebuilt here
-        if apj.get("lvrv_ms", 0):
-            sys.stderr.write("v1_regions: lvrv_ms is not 0; its term is left out of part 2\n")
+        v = ventricle(mesh, tags)[heart] if apj.get("lvrv_ms", 0) else np.zeros(len(heart))
         area_table(apj, T, apd_terms(apj, T, e, z, v), masks, leads, names)
         if a.beat:
             ablations(a, mesh, heart, masks, names, tmp)

@@ -104,7 +104,8 @@ def ventricle(mesh, tags):
     tag, tets, P = mesh.cell_data["tag"][0], mesh.cells[0].data, mesh.points
     sel = tets[np.isin(tag, tags["myocardium"] + tags["endocardium"] + tags["lv_blood"] + tags["rv_blood"])]
     pairs = np.array([(a, b) for a in range(4) for b in range(4) if a < b])
-    i, j = sel[:, pairs[:, 0]].ravel(), sel[:, pairs[:, 1]].ravel()
+    edges = np.unique(np.sort(np.column_stack([sel[:, pairs[:, 0]].ravel(), sel[:, pairs[:, 1]].ravel()]), 1), axis=0)
+    i, j = edges[:, 0], edges[:, 1]  # once each: a sparse matrix adds up duplicates
     graph = coo_matrix((np.linalg.norm(P[i] - P[j], axis=1), (i, j)), shape=(len(P), len(P))).tocsr()
     pool = lambda t: np.unique(tets[np.isin(tag, t)].ravel())  # noqa: E731
     d_l = dijkstra(graph, directed=False, indices=pool(tags["lv_blood"]), min_only=True)

@@ -17,3 +17,7 @@ set_tests_properties(calibration_self_fit_lvrv PROPERTIES TIMEOUT 300)
 # towards the right polarities.
 ecgtwin_add_python_test(NAME calibration_polarity_weight SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/polarity_weight.py")
 set_tests_properties(calibration_polarity_weight PROPERTIES TIMEOUT 600)
+# bench/calibration/v1_regions.py (docs/calibration.md, "Which region sets V1's T wave"): its lead-weight
+# integrals equal the ecg verb's, its regions partition the heart, its per-region shares add up.
+ecgtwin_add_python_test(NAME calibration_v1_regions SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/v1_regions_check.py")
+set_tests_properties(calibration_v1_regions PROPERTIES TIMEOUT 300)

@@ -45,6 +45,9 @@ from scipy.spatial import cKDTree
 
 REGIONS = ("septum", "RV free wall", "LV free wall")
 DEFAULT_TAGS = {"myocardium": [1], "endocardium": [14], "lv_blood": [2], "rv_blood": [3]}  # `ecgtwin tags`
+# forward/ap_template.h's defaults: every ap.json key is optional.
+DEFAULT_AP = {"rest": -85, "peak": 25, "tau_up": 0.5, "plateau_slope": 0.09, "tau_rep": 24, "apd0": 320, "k": 0.6,
+              "transmural_ms": 30, "apicobasal_ms": 30, "lvrv_ms": 0}
 
 
 def run(cmd):
@@ -144,19 +147,17 @@ def vm_area(ap, T, apd, w, t0, t1, dt=0.5):
 
 def apd_terms(ap, T, e, z, v):
     clamp = lambda x: np.clip(np.nan_to_num(x), 0, 1)  # noqa: E731
-    return {"activation (k)": -ap.get("k", 0.6) * (T - T.min()),
-            "transmural": -ap.get("transmural_ms", 30) * clamp(e),
-            "apico-basal": -ap.get("apicobasal_ms", 30) * (1 - clamp(z)),
-            "LV-RV": -ap.get("lvrv_ms", 0) * clamp(v)}
+    return {"activation (k)": -ap["k"] * (T - T.min()), "transmural": -ap["transmural_ms"] * clamp(e),
+            "apico-basal": -ap["apicobasal_ms"] * (1 - clamp(z)), "LV-RV": -ap["lvrv_ms"] * clamp(v)}
 
 
 def area_table(ap, T, terms, masks, leads, names):
-    apd = ap.get("apd0", 320) + sum(terms.values())
-    t0, t1 = T.max() + 10, (T + apd).max() + 5 * ap.get("tau_rep", 24)
+    apd = ap["apd0"] + sum(terms.values())
+    t0, t1 = T.max() + 10, (T + apd).max() + 5 * ap["tau_rep"]
     for n in names:
         w = leads[n]
         full = vm_area(ap, T, apd, w, t0, t1)
-        base = vm_area(ap, T, np.full_like(apd, ap.get("apd0", 320)), w, t0, t1)
+        base = vm_area(ap, T, np.full_like(apd, ap["apd0"]), w, t0, t1)
         print(f"\n{n}: T-wave area {full:+.2f} mV·ms without the gain (base, no APD term: {base:+.2f})")
         print("| term | " + " | ".join(REGIONS) + " | all |")
         print("|---" * (len(REGIONS) + 2) + "|")
@@ -211,7 +212,7 @@ def main():
         mesh = meshio.read(a.model)
         heart, leads = lead_weights(a.weights)
         with open(a.cal + "_ap.json") as f:
-            apj = json.load(f)
+            apj = dict(DEFAULT_AP, **{k: v for k, v in json.load(f).items() if k in DEFAULT_AP})
         tags = dict(DEFAULT_TAGS)
         if a.tags:
             with open(a.tags) as f:
@@ -233,7 +234,7 @@ def main():
         act = meshio.read(act_path).point_data["activation"]
         z = apicobasal(mesh.points, act)[heart]
         T = act[heart]
-        v = ventricle(mesh, tags)[heart] if apj.get("lvrv_ms", 0) else np.zeros(len(heart))
+        v = ventricle(mesh, tags)[heart] if apj["lvrv_ms"] else np.zeros(len(heart))
         area_table(apj, T, apd_terms(apj, T, e, z, v), masks, leads, names)
         if a.beat:
             ablations(a, mesh, heart, masks, names, tmp)

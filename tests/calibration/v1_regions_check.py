@@ -26,7 +26,7 @@ spec.loader.exec_module(vr)
 cal = os.path.join(src, "meshes", "tiny_HR06004")
 lead_field()
 with open(cal + "_ap.json") as f:
-    ap = dict(json.load(f), lvrv_ms=20.0)
+    ap = {**vr.DEFAULT_AP, **json.load(f), "lvrv_ms": 20.0}
 ap["units"]["lvrv_ms"] = "ms"
 write("ap.json", ap)
 run(exe, "eikonal", model, "--stimuli", cal + "_stimuli.json", "--cv", cal + "_cv.json", "-o", "act.vtu", "-q")

@@ -10,7 +10,7 @@ wall of the nearer pool); the epicardium is the heart nodes on a tet of any othe
 as `ecgtwin anatomy`'s transmural coordinate takes it (the base included here).
 
 1. Coordinates (no parameter): per region the node count, the median wall thickness
-   (distance to the nearest pool plus to the epicardium), the share of nodes on both the
+   (distance to the nearest pool plus to the epicardium; in the septum to the two pools), the share of nodes on both the
    blood and the epicardium (a wall one node thick, whose transmural coordinate is 0: the
    endocardium wins), the mean transmural coordinate e, its correlation with the geometric
    fraction d_pool / (d_pool + d_epi), and per lead the transmural moment M = sum_h w_h e_h
@@ -73,7 +73,7 @@ def lead_weights(lf_path):
 
 def regions(mesh, heart, tags):
     """Region masks over `heart`, the distances (mm) to the nearest pool and epicardium,
-    and which nodes lie on both surfaces."""
+    which nodes lie on both surfaces, and the local wall thickness (mm)."""
     tag, tets, P = mesh.cell_data["tag"][0], mesh.cells[0].data, mesh.points
     nodes = lambda t: np.unique(tets[np.isin(tag, t)].ravel())  # noqa: E731
     wall_tags = tags["myocardium"] + tags["endocardium"]
@@ -84,7 +84,8 @@ def regions(mesh, heart, tags):
     d_pool = np.minimum(d_lv, d_rv)
     septum = np.maximum(d_lv, d_rv) < d_epi
     masks = {"septum": septum, "RV free wall": ~septum & (d_rv < d_lv), "LV free wall": ~septum & (d_rv >= d_lv)}
-    return masks, d_pool, d_epi, (d_pool == 0) & (d_epi == 0)
+    thickness = np.where(septum, d_lv + d_rv, d_pool + d_epi)  # pool to pool in the septum
+    return masks, d_pool, d_epi, (d_pool == 0) & (d_epi == 0), thickness
 
 
 def apicobasal(P, act):
@@ -118,7 +119,7 @@ def ventricle(mesh, tags):
         return np.where(np.isfinite(total), np.where(total > 0, d_l / total, 0.5), np.nan)
 
 
-def coordinates_table(masks, d_pool, d_epi, both, e, leads, names):
+def coordinates_table(masks, d_pool, d_epi, both, thickness, e, leads, names):
     frac = np.where(both, np.nan, d_pool / np.maximum(d_pool + d_epi, 1e-12))
     print("| region | nodes | wall (mm) | on both surfaces | mean e | corr(e, geometric) | "
           + " | ".join(f"M {n}" for n in names) + " |")
@@ -128,7 +129,7 @@ def coordinates_table(masks, d_pool, d_epi, both, e, leads, names):
         ok = mk & np.isfinite(frac) & np.isfinite(e)
         corr = np.corrcoef(e[ok], frac[ok])[0, 1]
         m = [np.nansum(leads[n][mk] * e[mk]) for n in names]
-        print(f"| {r} | {mk.sum()} | {np.median((d_pool + d_epi)[mk]):.1f} | {both[mk].mean():.2f} | "
+        print(f"| {r} | {mk.sum()} | {np.median(thickness[mk]):.1f} | {both[mk].mean():.2f} | "
               f"{np.nanmean(e[mk]):.2f} | {corr:.2f} | " + " | ".join(f"{x:+.4f}" for x in m) + " |")
 
 
@@ -223,10 +224,10 @@ def main():
     names = a.leads.split(",")
     if any(n not in leads for n in names):
         ap.error(f"--leads: one of {', '.join(leads)}")
-    masks, d_pool, d_epi, both = regions(mesh, heart, tags)
+    masks, d_pool, d_epi, both, thickness = regions(mesh, heart, tags)
     e = mesh.point_data["transmural"][heart].astype(float)
     e[e < 0] = np.nan
-    coordinates_table(masks, d_pool, d_epi, both, e, leads, names)
+    coordinates_table(masks, d_pool, d_epi, both, thickness, e, leads, names)
     with tempfile.TemporaryDirectory() as tmp:
         act_path = os.path.join(tmp, "act.vtu")
         run([a.ecgtwin, "eikonal", a.model] + (["--tags", a.tags] if a.tags else []) + ["--stimuli", a.cal + "_stimuli.json", "--cv", a.cal + "_cv.json",

@@ -57,7 +57,7 @@ print("areas C++:", np.round(cpp, 4))
 print("areas Python:", np.round(py, 4))
 assert np.abs(py - cpp).max() <= 1e-6 * scale, np.abs(py - cpp).max() / scale
 
-masks, d_pool, d_epi, both = vr.regions(mesh, heart, vr.DEFAULT_TAGS)
+masks, d_pool, d_epi, both, thickness = vr.regions(mesh, heart, vr.DEFAULT_TAGS)
 count = sum(m.astype(int) for m in masks.values())
 assert (count == 1).all(), np.bincount(count)
 assert all(m.sum() > 0 for m in masks.values()), {r: int(m.sum()) for r, m in masks.items()}

@@ -121,10 +121,20 @@ int run(CLI::App& app, int argc, char** argv) {
   return 0;
 }
 
+/// Whether the call only prints help or the version (or nothing): no verb's work, so not
+/// worth the ~10 ms of a restart with huge pages.
+bool only_help(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h") || !std::strcmp(argv[i], "--help-all") ||
+        !std::strcmp(argv[i], "--version"))
+      return true;
+  return verb_of(argc, argv).empty();
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
-  ecgtwin::start_with_huge_pages(argv); // returns at once when they are on
+  if (!only_help(argc, argv)) ecgtwin::start_with_huge_pages(argv); // returns at once when they are on
   ecgtwin::initialise_process(); // BLAS on one thread, MPI defaults, exit handler
   CLI::App app{"ecgtwin: heart-torso anatomy cohorts and their 12-lead ECGs"};
   app.formatter(ecgtwin::cli::plain_formatter());

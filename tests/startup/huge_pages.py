@@ -1,9 +1,10 @@
 """The binary starts itself again with malloc in transparent huge pages
 (GLIBC_TUNABLES=glibc.malloc.hugetlb=1) unless the caller's GLIBC_TUNABLES has a hugetlb
 entry (core/process.h, start_with_huge_pages):
-- without GLIBC_TUNABLES, or with another tunable only, the dynamic loader starts the
-  program twice (LD_DEBUG=libs; once where /proc is not mounted); with
-  glibc.malloc.hugetlb=0 or =1 set, once;
+- for a verb's work (`info` on the tiny model), without GLIBC_TUNABLES or with another
+  tunable only, the dynamic loader starts the program twice (LD_DEBUG=libs; once where
+  /proc is not mounted); with glibc.malloc.hugetlb=0 or =1 set, once; `--version` and
+  `--help` (no work) always once;
 - the outputs do not depend on it: `eikonal` on the tiny model writes byte-identical
   files with huge pages on and off, and a refused input gives the same exit code and the
   same one line on stderr either way."""
@@ -30,10 +31,10 @@ def run(args, tunables, debug=False):
     return subprocess.run([exe, *args], capture_output=True, text=True, env=env)
 
 
-def starts(tunables):
-    p = run(["--version"], tunables, debug=True)
+def starts(tunables, args=("info", mesh)):
+    p = run(list(args), tunables, debug=True)
     if p.returncode != 0:
-        FAILS.append(f"--version with GLIBC_TUNABLES={tunables!r}: exit {p.returncode}")
+        FAILS.append(f"{' '.join(args)} with GLIBC_TUNABLES={tunables!r}: exit {p.returncode}")
     return p.stderr.count("initialize program:")
 
 
@@ -45,6 +46,9 @@ for tunables, want in [(None, restarts), ("glibc.malloc.check=0", restarts), ("g
     got = starts(tunables)
     if got != want:
         FAILS.append(f"GLIBC_TUNABLES={tunables!r}: the program started {got} times, expected {want}")
+for args in (["--version"], ["--help"], ["eikonal", "--help"]):
+    if starts(None, args) != 1:
+        FAILS.append(f"ecgtwin {' '.join(args)} restarted (it does no work)")
 
 with tempfile.TemporaryDirectory() as d:
     outs = {}

@@ -3,6 +3,7 @@
 #include "core/errors.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <utility>
@@ -47,33 +48,53 @@ bool face_before(const TetFace& a, const TetFace& b) {
   return a.v[2] < b.v[2];
 }
 
-// Sorts faces by FaceLess: bucketed by their smallest point id (a counting sort, linear),
-// then each bucket (about 20 faces) sorted alone, in parallel. Faster than one comparison
-// sort of millions of faces; the same order, as FaceLess is total.
-void sort_faces(std::vector<TetFace>& faces, size_t n_points) {
-  std::vector<size_t> start(n_points + 1, 0);
-  for (const TetFace& f : faces) ++start[size_t(f.v[0]) + 1];
-  for (size_t p = 0; p < n_points; ++p) start[p + 1] += start[p];
-  std::vector<TetFace> bucketed(faces.size());
-  std::vector<size_t> fill(start.begin(), start.end() - 1);
-  for (const TetFace& f : faces) bucketed[fill[size_t(f.v[0])]++] = f;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n_points, 1024), [&](const auto& r) {
-    for (size_t p = r.begin(); p != r.end(); ++p)
-      std::sort(bucketed.begin() + std::ptrdiff_t(start[p]), bucketed.begin() + std::ptrdiff_t(start[p + 1]), FaceLess{});
-  });
-  faces.swap(bucketed);
+size_t point_count(const Tets& T) { return T.size() > 0 ? size_t(T.maxCoeff()) + 1 : 0; }
+
+// The smallest point id of face `code`.
+int smallest_point(const Tets& T, std::uint32_t code) {
+  const Eigen::Index t = Eigen::Index(code >> 2);
+  const int* f = kTetFaces[code & 3];
+  return std::min(std::min(T(t, f[0]), T(t, f[1])), T(t, f[2]));
 }
 
-size_t point_count(const Tets& T) { return T.size() > 0 ? size_t(T.maxCoeff()) + 1 : 0; }
+// The faces code_of(0 .. count − 1), sorted by FaceLess: placed straight into buckets by
+// their smallest point id (counted first, so no second array of faces), then each bucket
+// (about 20 faces) sorted alone. Counting and placing run in parallel with atomic
+// counters: where a face lands inside its bucket depends on the threads, its place after
+// the bucket's sort does not (FaceLess is total). Faster than one comparison sort of
+// millions of faces.
+template <class CodeOf>
+std::vector<TetFace> bucket_sorted_faces(const Tets& T, size_t count, CodeOf code_of) {
+  const size_t n_points = point_count(T);
+  std::vector<std::atomic<size_t>> fill(n_points + 1);
+  for (auto& f : fill) f.store(0, std::memory_order_relaxed);
+  const tbb::blocked_range<size_t> all(0, count, 16384);
+  tbb::parallel_for(all, [&](const auto& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i)
+      fill[size_t(smallest_point(T, code_of(i))) + 1].fetch_add(1, std::memory_order_relaxed);
+  });
+  std::vector<size_t> start(n_points + 1, 0);
+  for (size_t p = 0; p < n_points; ++p) {
+    start[p + 1] = start[p] + fill[p + 1].load(std::memory_order_relaxed);
+    fill[p].store(start[p], std::memory_order_relaxed);
+  }
+  std::vector<TetFace> faces(count);
+  tbb::parallel_for(all, [&](const auto& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      const TetFace f = tet_face(T, code_of(i));
+      faces[fill[size_t(f.v[0])].fetch_add(1, std::memory_order_relaxed)] = f;
+    }
+  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n_points, 1024), [&](const auto& r) {
+    for (size_t p = r.begin(); p != r.end(); ++p)
+      std::sort(faces.begin() + std::ptrdiff_t(start[p]), faces.begin() + std::ptrdiff_t(start[p + 1]), FaceLess{});
+  });
+  return faces;
+}
 
 // The listed faces, sorted as by sorted_tet_faces.
 std::vector<TetFace> sorted_faces(const Tets& T, const std::vector<std::uint32_t>& codes) {
-  std::vector<TetFace> faces(codes.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, codes.size(), 16384), [&](const auto& r) {
-    for (size_t i = r.begin(); i != r.end(); ++i) faces[i] = tet_face(T, codes[i]);
-  });
-  sort_faces(faces, point_count(T));
-  return faces;
+  return bucket_sorted_faces(T, codes.size(), [&](size_t i) { return codes[i]; });
 }
 
 // The faces of the tets in `in`, and those of the other tets whose three points all
@@ -149,13 +170,7 @@ Boundary assemble(const TetMesh& m, std::vector<Pick>& picks) {
 std::vector<TetFace> sorted_tet_faces(const Tets& T) {
   if (T.rows() >= (Eigen::Index(1) << 30))
     throw AlgorithmError("sorted_tet_faces: more than 2^30 tets");
-  std::vector<TetFace> faces(size_t(T.rows()) * 4);
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, T.rows(), 4096), [&](const auto& r) {
-    for (Eigen::Index t = r.begin(); t != r.end(); ++t)
-      for (int k = 0; k < 4; ++k) faces[size_t(t) * 4 + size_t(k)] = tet_face(T, std::uint32_t(t * 4 + k));
-  });
-  sort_faces(faces, point_count(T));
-  return faces;
+  return bucket_sorted_faces(T, size_t(T.rows()) * 4, [](size_t i) { return std::uint32_t(i); });
 }
 
 std::vector<std::uint32_t> single_face_codes(const Tets& T) {

@@ -24,8 +24,8 @@ void initialise_process();
 
 /// For a program's main(), before anything else: malloc in transparent huge pages. The
 /// arrays of a heart or torso mesh and its solvers are hundreds of MB; with 4 KiB pages
-/// their first touches and TLB misses cost a fifth of a run (the paper heart's `eikonal`:
-/// 4.9 -> 3.3 s CPU), and outputs do not depend on it. glibc takes the setting
+/// their first touches and TLB misses cost a sixth of a run or more (the paper heart's
+/// `eikonal`: 4.6-4.7 -> 3.8-4.1 s CPU), and outputs do not depend on it. glibc takes the setting
 /// (GLIBC_TUNABLES=glibc.malloc.hugetlb=1) only at start-up, so when GLIBC_TUNABLES has
 /// no glibc.malloc.hugetlb entry this adds it and starts the program again, same
 /// arguments (execv of /proc/self/exe); it returns when there was nothing to do or the

@@ -64,7 +64,7 @@ void for_items(long n, bool serial, F&& body) {
     body(tbb::blocked_range<long>(0, n));
     return;
   }
-  tbb::parallel_for(tbb::blocked_range<long>(0, n), body);
+  tbb::parallel_for(tbb::blocked_range<long>(0, n), body, tbb::static_partitioner());
 }
 
 /// The solver's state and its rounds. Every round reads the values (and sources, fronts)

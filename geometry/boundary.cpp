@@ -30,9 +30,9 @@ TetFace tet_face(const Tets& T, std::uint32_t code) {
   return f;
 }
 
-// The sort order of sorted_tet_faces: by point ids, then code (total, so the parallel sort
-// does not depend on the thread count).
-// (A function object, so that the sort inlines it.)
+// The order of sorted_tet_faces: by point ids, then code. Total (codes are unique), so
+// the sorted faces do not depend on the thread count. A function object, so that the
+// sort inlines it.
 struct FaceLess {
   bool operator()(const TetFace& a, const TetFace& b) const {
     if (a.v[0] != b.v[0]) return a.v[0] < b.v[0];

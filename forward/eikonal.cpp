@@ -26,7 +26,6 @@
 #include <numeric>
 #include <mutex>
 #include <thread>
-#include <iterator>
 #include <utility>
 #include <vector>
 
@@ -106,7 +105,11 @@ private:
   std::vector<int> front_of_;  ///< per source
   detail::FactorContext fctx_;
 
-  std::vector<int> pending_, released_, waiting_;
+  /// The nodes whose value changed and is not yet passed on (in no particular order; a
+  /// flag each, so a node is listed once), and those released in this round (in
+  /// increasing order, for locality).
+  std::vector<int> pending_, released_;
+  std::vector<unsigned char> is_pending_;
   HugeVector<unsigned char> changed_;
   HugeVector<std::atomic<unsigned char>> marked_;
   tbb::enumerable_thread_specific<std::vector<int>> touched_parts_;
@@ -318,25 +321,31 @@ void Solver::update(int t, const TetNodes& tn, const double* Tv, const int* Fv, 
   solve_face(t, tn, Tf, Tv[l], face_rel, l, ev);
 }
 
-/// Moves the pending nodes to released_ (and the later ones to waiting_). Time window:
+/// Moves pending nodes to released_. Time window:
 /// only the pending nodes within the window of the earliest pending value are released;
 /// the later ones wait (they would mostly be lowered again). The window follows the
 /// earliest pending node that arrived or dropped by more than a quarter window (the
 /// front); nodes that keep lowering each other by small steps do not hold it back. None
 /// such: only small drops are left, all released.
 void Solver::release(double& top) {
-  waiting_.clear();
+  released_.clear();
   if (window_ < kInf) {
     double lo = kInf;
     for (const int p : pending_)
       if (drop_[p] > 0.25 * window_) lo = std::min(lo, u_[p]);
     top = lo < kInf ? std::max(top, lo + window_) : kInf;
-    released_.clear();
-    for (const int p : pending_) (u_[p] <= top ? released_ : waiting_).push_back(p);
+    std::size_t kept = 0;
+    for (const int p : pending_) {
+      if (u_[p] <= top) released_.push_back(p);
+      else pending_[kept++] = p;
+    }
+    pending_.resize(kept);
   } else {
     released_.swap(pending_);
+    pending_.clear();
   }
-  pending_.clear();
+  for (const int p : released_) is_pending_[std::size_t(p)] = 0;
+  std::sort(released_.begin(), released_.end());
 }
 
 /// Each tet with a released vertex once (from its first released vertex): the vertices
@@ -379,7 +388,7 @@ void Solver::visit_node(long k, const tbb::blocked_range<long>& r, long long& ev
 }
 
 /// Accepted: a drop by more than the tolerance; otherwise the candidate is reset. Each
-/// touched node once, so in parallel; the accepted ones join pending_ in increasing order.
+/// touched node once, so in parallel; the accepted ones join pending_ (once each).
 void Solver::accept_touched() {
   std::vector<int> touched;
   for (auto& p : touched_parts_) touched.insert(touched.end(), p.begin(), p.end()), p.clear();
@@ -405,13 +414,18 @@ void Solver::accept_touched() {
       }
     }
   });
-  for (std::size_t k = 0; k < touched.size(); ++k)
-    if (accept_[k]) pending_.push_back(touched[k]);
-  st_.changes += long(pending_.size());
+  for (std::size_t k = 0; k < touched.size(); ++k) {
+    if (!accept_[k]) continue;
+    ++st_.changes;
+    const int i = touched[k];
+    if (!is_pending_[std::size_t(i)]) is_pending_[std::size_t(i)] = 1, pending_.push_back(i);
+  }
 }
 
 /// The rounds from pending_ until no node changes, on the state u_, nf_, front_.
 void Solver::run_rounds() {
+  is_pending_.assign(std::size_t(nv_), 0);
+  for (const int p : pending_) is_pending_[std::size_t(p)] = 1;
   double top = -kInf;
   while (!pending_.empty()) {
     if (st_.rounds >= max_rounds_)
@@ -427,12 +441,6 @@ void Solver::run_rounds() {
     for (const long long e : evaluated) st_.updates += e;
     for (const int c : released_) changed_[c] = 0;
     accept_touched();
-    if (!waiting_.empty()) {
-      std::vector<int> merged;
-      merged.reserve(pending_.size() + waiting_.size());
-      std::set_union(pending_.begin(), pending_.end(), waiting_.begin(), waiting_.end(), std::back_inserter(merged));
-      pending_.swap(merged);
-    }
   }
 }
 

@@ -120,8 +120,9 @@ private:
   HugeVector<std::atomic<double>> cand_;
   HugeVector<int> cand_src_;
   HugeVector<std::atomic<unsigned char>> lock_;
-  /// While meetings are resolved: offers above cap_[i] are dropped.
-  const double* cap_ = nullptr;
+  /// A meeting front's solve (resolve_front): offers above cap_[i] are dropped (empty:
+  /// no caps).
+  HugeVector<double> cap_;
 
   NodeFactor factor_at(int s, long i) const {
     return NodeFactor{s < 0 || !factored_ ? 0.0 : source_distance(o_.sources[std::size_t(s)], V_(i, 0), V_(i, 1), V_(i, 2)), s};
@@ -140,7 +141,7 @@ private:
   void run_rounds();
   void resolve_meetings();
   void resolve_front(const FrontBand& b, const Eigen::VectorXd& first, const HugeVector<NodeFactor>& nf_first,
-                     const HugeVector<int>& front_first, const HugeVector<double>& margin, HugeVector<double>& capv);
+                     const HugeVector<int>& front_first, const HugeVector<double>& margin);
 };
 
 void Solver::set_up() {
@@ -221,7 +222,7 @@ void Solver::reset_candidates() {
 /// offer was stored.
 bool Solver::offer(int i, double t, int s) {
   double cur = cand_[i].load(std::memory_order_relaxed);
-  if (!(t <= cur) || (cap_ && t > cap_[i])) return false;
+  if (!(t <= cur) || (!cap_.empty() && t > cap_[std::size_t(i)])) return false;
   if (!labelled_) {
     while (t < cur && !cand_[i].compare_exchange_weak(cur, t, std::memory_order_relaxed)) {
     }
@@ -449,13 +450,13 @@ void Solver::run_rounds() {
 /// only band nodes and f's own nodes may take values (own nodes beyond the band may
 /// still drop: fixing them broke the minimum property). The caller takes the minimum.
 void Solver::resolve_front(const FrontBand& b, const Eigen::VectorXd& first, const HugeVector<NodeFactor>& nf_first,
-                           const HugeVector<int>& front_first, const HugeVector<double>& margin,
-                           HugeVector<double>& capv) {
+                           const HugeVector<int>& front_first, const HugeVector<double>& margin) {
   const int f = b.front;
+  cap_.resize(std::size_t(nv_));
   for (long i = 0; i < nv_; ++i) {
     const bool in = b.in[std::size_t(i)] != 0;
     const bool keep = front_first[i] == f && !in;
-    capv[i] = in || front_first[i] == f ? first[i] + margin[i] : -kInf;
+    cap_[std::size_t(i)] = in || front_first[i] == f ? first[i] + margin[i] : -kInf;
     u_[i] = keep ? first[i] : kInf;
     nf_[i] = keep ? nf_first[i] : NodeFactor{};
     front_[i] = keep ? f : -1;
@@ -506,9 +507,7 @@ void Solver::resolve_meetings() {
   tbb::parallel_for(0, workers, [&](int) {
     for (std::size_t k; (k = next.fetch_add(1)) < order.size();) {
       Solver one(*this, MeetingFront{});
-      HugeVector<double> capv(nv_);
-      one.cap_ = capv.data();
-      one.resolve_front(bands[order[k]], first, nf_first, front_first, margin, capv);
+      one.resolve_front(bands[order[k]], first, nf_first, front_first, margin);
       const std::lock_guard<std::mutex> hold(merge);
       for (long i = 0; i < nv_; ++i) u_[i] = std::min(u_[i], one.u_[i]);
       st_.rounds += one.st_.rounds, st_.updates += one.st_.updates, st_.changes += one.st_.changes;

@@ -63,9 +63,11 @@ int smallest_point(const Tets& T, std::uint32_t code) {
 // counters: where a face lands inside its bucket depends on the threads, its place after
 // the bucket's sort does not (FaceLess is total). Faster than one comparison sort of
 // millions of faces.
+// Codes are 4·tet + local face in 32 bits: #T < 2^30. n_points: point_count(T).
 template <class CodeOf>
-std::vector<TetFace> bucket_sorted_faces(const Tets& T, size_t count, CodeOf code_of) {
-  const size_t n_points = point_count(T);
+std::vector<TetFace> bucket_sorted_faces(const Tets& T, size_t n_points, size_t count, CodeOf code_of) {
+  if (T.rows() >= (Eigen::Index(1) << 30))
+    throw AlgorithmError("sorted_tet_faces: more than 2^30 tets");
   std::vector<std::atomic<size_t>> fill(n_points + 1);
   for (auto& f : fill) f.store(0, std::memory_order_relaxed);
   const tbb::blocked_range<size_t> all(0, count, 16384);
@@ -93,8 +95,8 @@ std::vector<TetFace> bucket_sorted_faces(const Tets& T, size_t count, CodeOf cod
 }
 
 // The listed faces, sorted as by sorted_tet_faces.
-std::vector<TetFace> sorted_faces(const Tets& T, const std::vector<std::uint32_t>& codes) {
-  return bucket_sorted_faces(T, codes.size(), [&](size_t i) { return codes[i]; });
+std::vector<TetFace> sorted_faces(const Tets& T, size_t n_points, const std::vector<std::uint32_t>& codes) {
+  return bucket_sorted_faces(T, n_points, codes.size(), [&](size_t i) { return codes[i]; });
 }
 
 // The faces of the tets in `in`, and those of the other tets whose three points all
@@ -102,9 +104,8 @@ std::vector<TetFace> sorted_faces(const Tets& T, const std::vector<std::uint32_t
 // Sorting these instead of every face of the mesh: a heart's muscle is a fraction of a
 // mesh with its halo.
 std::pair<std::vector<TetFace>, std::vector<TetFace>> set_and_rim_faces(const Tets& T, const std::vector<char>& in) {
-  if (T.rows() >= (Eigen::Index(1) << 30))
-    throw AlgorithmError("sorted_tet_faces: more than 2^30 tets");
-  std::vector<char> point_in(point_count(T), 0);
+  const size_t n_points = point_count(T);
+  std::vector<char> point_in(n_points, 0);
   std::vector<std::uint32_t> own, rim;
   for (Eigen::Index t = 0; t < T.rows(); ++t)
     if (in[size_t(t)])
@@ -117,7 +118,7 @@ std::pair<std::vector<TetFace>, std::vector<TetFace>> set_and_rim_faces(const Te
     for (int k = 0; k < 4; ++k)
       if (inside == 4 || !point_in[size_t(T(t, k))]) rim.push_back(std::uint32_t(t * 4 + k));
   }
-  return {sorted_faces(T, own), sorted_faces(T, rim)};
+  return {sorted_faces(T, n_points, own), sorted_faces(T, n_points, rim)};
 }
 
 std::vector<char> tag_mask(const Eigen::VectorXi& tag, std::vector<int> tags) {
@@ -168,9 +169,7 @@ Boundary assemble(const TetMesh& m, std::vector<Pick>& picks) {
 } // namespace
 
 std::vector<TetFace> sorted_tet_faces(const Tets& T) {
-  if (T.rows() >= (Eigen::Index(1) << 30))
-    throw AlgorithmError("sorted_tet_faces: more than 2^30 tets");
-  return bucket_sorted_faces(T, size_t(T.rows()) * 4, [](size_t i) { return std::uint32_t(i); });
+  return bucket_sorted_faces(T, point_count(T), size_t(T.rows()) * 4, [](size_t i) { return std::uint32_t(i); });
 }
 
 std::vector<std::uint32_t> single_face_codes(const Tets& T) {
